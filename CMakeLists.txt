@@ -1,0 +1,116 @@
+cmake_minimum_required(VERSION 3.22)
+project(fsdiff VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(FSDIFF_WERROR "Treat warnings as errors" OFF)
+option(FSDIFF_BUILD_TESTS "Build the test binary" ON)
+option(FSDIFF_BUILD_BENCHMARKS "Build the benchmark binary" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(Sanitizers)
+include(Warnings)
+include(Dependencies)
+
+# ---------------------------------------------------------------- libfsdiff
+set(FSDIFF_CORE_SOURCES
+    src/core/version.cpp
+    src/core/warp.cpp
+    src/geometry/embree_scene.cpp
+    src/render/camera.cpp
+    src/render/light.cpp
+    src/render/light_sampler.cpp
+    src/render/scene.cpp
+    src/render/integrator.cpp
+    src/render/renderer.cpp
+    src/io/scene_schema.cpp
+    src/io/gltf_loader.cpp
+    src/io/image_io.cpp
+    shaders/lambert.cpp
+    shaders/conductor.cpp
+    shaders/dielectric.cpp
+    shaders/mix.cpp
+    shaders/registry.cpp
+)
+
+# One object library compiled once, packaged as the shared and the static
+# libfsdiff; the CLI and the tests link the static one.
+add_library(fsdiff_objects OBJECT ${FSDIFF_CORE_SOURCES})
+set_target_properties(fsdiff_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(fsdiff_objects
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+           $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
+           $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+target_link_libraries(fsdiff_objects PUBLIC embree TBB::tbb glm::glm fsdiff_oiio
+                                            fsdiff_tinygltf Threads::Threads)
+target_compile_definitions(fsdiff_objects PRIVATE FSDIFF_VERSION="${PROJECT_VERSION}")
+fsdiff_set_warnings(fsdiff_objects)
+
+add_library(fsdiff_core STATIC $<TARGET_OBJECTS:fsdiff_objects>)
+target_link_libraries(fsdiff_core PUBLIC fsdiff_objects)
+add_library(fsdiff_shared SHARED $<TARGET_OBJECTS:fsdiff_objects>)
+target_link_libraries(fsdiff_shared PUBLIC embree TBB::tbb fsdiff_oiio fsdiff_tinygltf)
+set_target_properties(fsdiff_shared PROPERTIES OUTPUT_NAME fsdiff VERSION ${PROJECT_VERSION}
+                                               SOVERSION ${PROJECT_VERSION_MAJOR})
+set_target_properties(fsdiff_core PROPERTIES OUTPUT_NAME fsdiff)
+
+# ---------------------------------------------------------------- the CLI
+add_executable(fsdiff
+    src/cli/main.cpp
+    src/cli/render_command.cpp
+    src/cli/progress.cpp
+    src/cli/parse.cpp
+)
+target_link_libraries(fsdiff PRIVATE fsdiff_core CLI11::CLI11)
+fsdiff_set_warnings(fsdiff)
+
+# ---------------------------------------------------------------- tests
+if(FSDIFF_BUILD_TESTS)
+  find_package(Catch2 2 REQUIRED)
+  include(CTest)
+  include(Catch)
+  add_executable(fsdiff_tests
+      tests/main.cpp
+      tests/support/chi2.cpp
+      tests/support/stats.cpp
+      tests/support/scene_builder.cpp
+      tests/support/cli_runner.cpp
+      tests/unit/rng_test.cpp
+      tests/unit/warp_test.cpp
+      tests/unit/shader_test.cpp
+      tests/unit/ray_offset_test.cpp
+      tests/unit/gltf_loader_test.cpp
+      tests/unit/cli_test.cpp
+      tests/unit/bad_input_test.cpp
+      tests/unit/image_io_test.cpp
+      tests/unit/determinism_test.cpp
+      tests/stat/chi2_support_test.cpp
+      tests/stat/shader_chi2_test.cpp
+      tests/render/furnace_test.cpp
+      tests/render/point_light_plane_test.cpp
+      tests/render/strategies_test.cpp
+  )
+  target_link_libraries(fsdiff_tests PRIVATE fsdiff_core Catch2::Catch2)
+  target_compile_definitions(fsdiff_tests PRIVATE
+      FSDIFF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+      FSDIFF_CLI_PATH="$<TARGET_FILE:fsdiff>")
+  add_dependencies(fsdiff_tests fsdiff)
+  fsdiff_set_warnings(fsdiff_tests)
+  # Fast tests carry the label "unit"; statistical ones (tag [stat]) "stat",
+  # so `ctest -L unit` gives a quick run and CI runs both.
+  catch_discover_tests(fsdiff_tests TEST_SPEC "~[stat]" PROPERTIES LABELS unit)
+  catch_discover_tests(fsdiff_tests TEST_SPEC "[stat]" PROPERTIES LABELS stat)
+endif()
+
+# ---------------------------------------------------------------- benchmarks
+if(FSDIFF_BUILD_BENCHMARKS)
+  add_executable(fsdiff_bench tools/bench/render_bench.cpp)
+  target_link_libraries(fsdiff_bench PRIVATE fsdiff_core)
+  fsdiff_set_warnings(fsdiff_bench)
+endif()

@@ -1,0 +1,66 @@
+// Rendering a scene with the path tracer.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "fsdiff/image.h"
+#include "fsdiff/scene.h"
+
+namespace fsdiff {
+
+/// Which estimators the path tracer combines at each vertex. Mis is the
+/// renderer; the other two exist so tests can check that all three agree.
+enum class Strategy {
+    Mis,        ///< next-event estimation and BSDF sampling, power heuristic
+    LightOnly,  ///< next-event estimation only (emission found by BSDF rays ignored)
+    BsdfOnly,   ///< BSDF sampling only (delta lights are then invisible)
+};
+
+struct RenderSettings {
+    std::optional<int> spp;            ///< samples per pixel (default: scene, else 16)
+    std::optional<int> max_depth;      ///< scattering events per path (default: scene, else 8)
+    std::optional<int> width, height;  ///< default: scene, else camera aspect at 640 wide
+    int threads = 0;                   ///< 0: all hardware threads
+    std::uint64_t seed = 0;
+    std::string camera;              ///< camera or camera-node name; empty: the first camera
+    int russian_roulette_depth = 3;  ///< paths shorter than this are never terminated early
+    Strategy strategy = Strategy::Mis;
+};
+
+/// Numbers a render reports (`--stats`). Times in seconds.
+struct RenderStats {
+    double load_seconds = 0;   ///< filled by the caller that loaded the scene
+    double build_seconds = 0;  ///< BVH and light set-up
+    double render_seconds = 0;
+    double write_seconds = 0;  ///< filled by the caller that writes outputs
+    std::uint64_t camera_rays = 0;
+    std::uint64_t bounce_rays = 0;
+    std::uint64_t shadow_rays = 0;
+    std::uint64_t samples = 0;
+    std::uint64_t invalid_samples = 0;  ///< NaN/Inf path contributions dropped
+    int threads = 0;
+    int width = 0, height = 0, spp = 0, max_depth = 0;
+    std::uint64_t rays() const { return camera_rays + bounce_rays + shadow_rays; }
+};
+
+/// Lets a caller watch and stop a render from another thread.
+struct RenderControl {
+    /// Called from worker threads (serialised) with finished/total pixel
+    /// samples, after every tile.
+    std::function<void(std::uint64_t done, std::uint64_t total)> progress;
+    /// Set to true to stop; render() then throws fsdiff::Cancelled.
+    const std::atomic<bool>* cancel = nullptr;
+};
+
+/// Renders the selected camera of `scene` into an RGB radiance image.
+/// Deterministic: the same settings and seed give a bit-identical image
+/// for any thread count. Throws fsdiff::Error (Usage) for impossible
+/// settings (unknown camera, spp < 1, ...).
+Image render(const Scene& scene, const RenderSettings& settings, RenderStats* stats = nullptr,
+             const RenderControl* control = nullptr);
+
+}  // namespace fsdiff

@@ -1,0 +1,39 @@
+// Builds the shader for a material. Every shader is one file in shaders/;
+// this registry is the one place that maps material parameters to them.
+//
+// Mapping from glTF metallic-roughness (docs/SCENE_FORMAT.md, "Materials"):
+//  - transmission > 0            -> smooth dielectric with the material's ior
+//  - else metallic == 0          -> lambert(baseColor)
+//  - else metallic == 1          -> conductor(F0 = baseColor, alpha = roughness^2)
+//  - else                        -> mix: lambert with weight 1 - metallic,
+//                                   conductor with weight metallic
+#pragma once
+
+#include <memory>
+
+#include "shaders/bsdf.h"
+
+namespace fsdiff {
+
+struct MaterialParams {
+    Spectrum base_color{0.8f};
+    float metallic = 0.0f;      ///< [0, 1]
+    float roughness = 1.0f;     ///< perceptual roughness [0, 1]; GGX alpha = roughness^2
+    float transmission = 0.0f;  ///< [0, 1] (KHR_materials_transmission)
+    float ior = 1.5f;           ///< (KHR_materials_ior), > 0
+};
+
+std::unique_ptr<Bsdf> make_bsdf(const MaterialParams& params);
+
+// The individual models, for tests and for programs that build scenes in C++.
+std::unique_ptr<Bsdf> make_lambert(const Spectrum& albedo);
+/// Schlick Fresnel with reflectance f0 at normal incidence; GGX with
+/// visible-normal sampling; alpha <= 1e-4 gives a perfect mirror (delta).
+std::unique_ptr<Bsdf> make_conductor(const Spectrum& f0, float alpha);
+/// Smooth interface with relative index of refraction eta (inside/outside),
+/// tinted by `tint` on transmission.
+std::unique_ptr<Bsdf> make_dielectric(float eta, const Spectrum& tint);
+/// weight_b in (0, 1): probability of component b.
+std::unique_ptr<Bsdf> make_mix(std::unique_ptr<Bsdf> a, std::unique_ptr<Bsdf> b, float weight_b);
+
+}  // namespace fsdiff

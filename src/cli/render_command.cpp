@@ -1,0 +1,177 @@
+#include "cli/render_command.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli/parse.h"
+#include "cli/progress.h"
+#include "fsdiff/error.h"
+#include "fsdiff/image_io.h"
+#include "fsdiff/render.h"
+#include "fsdiff/scene.h"
+#include "fsdiff/version.h"
+#include "io/atomic_file.h"
+
+namespace fsdiff::cli {
+
+namespace fs = std::filesystem;
+
+CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
+    CLI::App* cmd = app.add_subcommand("render", "Render a glTF scene to an EXR image");
+    cmd->add_option("scene", o.scene, "Scene file (.gltf or .glb)")->required();
+    cmd->add_option("-o,--output", o.output, "Output image (.exr, linear radiance)")->required();
+    cmd->add_option("--spp", o.spp, "Samples per pixel (default: scene, else 16)")
+        ->check(CLI::Range(1, 1 << 24));
+    cmd->add_option("--max-depth", o.max_depth,
+                    "Maximum scattering events per path (default: scene, else 8)")
+        ->check(CLI::Range(0, 1024));
+    cmd->add_option("--threads", o.threads, "Worker threads (0 = all cores)")
+        ->check(CLI::Range(0, 4096));
+    cmd->add_option("--seed", o.seed,
+                    "Random seed; the same seed gives the same image on any --threads");
+    cmd->add_option("--resolution", o.resolution,
+                    "Image size WIDTHxHEIGHT (default: scene, else 640 wide)");
+    cmd->add_option("--camera", o.camera,
+                    "Camera (or camera node) name (default: the first camera)");
+    cmd->add_option("--preview", o.preview, "Also write an sRGB PNG preview");
+    cmd->add_option("--exposure", o.exposure, "Preview exposure in stops (default 0)");
+    cmd->add_option("--stats", o.stats, "Write timings and ray counts as JSON");
+    cmd->add_flag("--progress", o.progress,
+                  "Show the progress bar even when stderr is not a terminal");
+    cmd->add_flag("-q,--quiet", o.quiet, "Print nothing but errors");
+    return cmd;
+}
+
+namespace {
+
+void require_extension(const std::string& option, const std::string& path, const std::string& ext) {
+    if (fs::path(path).extension() != ext)
+        throw Error(Error::Kind::Usage,
+                    option + ": expected a " + ext + " file name, got '" + path + "'");
+}
+
+std::string canonical(const std::string& path) {
+    return fs::weakly_canonical(fs::absolute(path)).string();
+}
+
+// No output may overwrite an input or another output.
+void check_outputs_distinct(const std::vector<std::string>& outputs,
+                            const std::vector<std::string>& inputs) {
+    for (std::size_t i = 0; i < outputs.size(); ++i) {
+        const std::string c = canonical(outputs[i]);
+        for (const auto& in : inputs)
+            if (c == canonical(in))
+                throw Error(Error::Kind::Usage,
+                            outputs[i] +
+                                ": output path is an input of the scene; refusing to overwrite it");
+        for (std::size_t j = 0; j < i; ++j)
+            if (c == canonical(outputs[j]))
+                throw Error(Error::Kind::Usage,
+                            outputs[i] + ": the same file is given for two outputs");
+    }
+}
+
+std::string stats_json(const RenderStats& s, const RenderOptions& o) {
+    nlohmann::ordered_json j;
+    j["fsdiff_version"] = version_string();
+    j["scene"] = o.scene;
+    j["width"] = s.width;
+    j["height"] = s.height;
+    j["spp"] = s.spp;
+    j["max_depth"] = s.max_depth;
+    j["threads"] = s.threads;
+    j["seconds"] = {{"load", s.load_seconds},
+                    {"build", s.build_seconds},
+                    {"render", s.render_seconds},
+                    {"write", s.write_seconds}};
+    j["rays"] = {{"camera", s.camera_rays},
+                 {"bounce", s.bounce_rays},
+                 {"shadow", s.shadow_rays},
+                 {"total", s.rays()}};
+    j["samples"] = s.samples;
+    j["invalid_samples"] = s.invalid_samples;
+    const double t = s.render_seconds > 0 ? s.render_seconds : 1e-9;
+    j["samples_per_second"] = static_cast<double>(s.samples) / t;
+    j["rays_per_second"] = static_cast<double>(s.rays()) / t;
+    return j.dump(2) + "\n";
+}
+
+}  // namespace
+
+int run_render(const RenderOptions& o, const std::atomic<bool>& cancel) {
+    using clock = std::chrono::steady_clock;
+    require_extension("--output", o.output, ".exr");
+    if (!o.preview.empty())
+        require_extension("--preview", o.preview, ".png");
+    if (!o.stats.empty())
+        require_extension("--stats", o.stats, ".json");
+    RenderSettings settings;
+    settings.spp = o.spp;
+    settings.max_depth = o.max_depth;
+    settings.threads = o.threads;
+    settings.seed = o.seed;
+    settings.camera = o.camera;
+    if (!o.resolution.empty()) {
+        const auto [w, h] = parse_resolution("--resolution", o.resolution);
+        settings.width = w;
+        settings.height = h;
+    }
+    std::vector<std::string> outputs = {o.output};
+    if (!o.preview.empty())
+        outputs.push_back(o.preview);
+    if (!o.stats.empty())
+        outputs.push_back(o.stats);
+    // Fail before the (possibly long) render, not after it.
+    for (const auto& out : outputs)
+        check_output_path(out);
+
+    RenderStats stats;
+    auto t0 = clock::now();
+    const std::shared_ptr<Scene> scene = load_scene(o.scene);
+    stats.load_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+    stats.build_seconds = scene->summary().build_seconds;
+    if (!o.quiet)
+        for (const auto& w : scene->summary().warnings)
+            std::fprintf(stderr, "warning: %s\n", w.c_str());
+    check_outputs_distinct(outputs, scene->input_files());
+
+    const bool show_progress = !o.quiet && (o.progress || isatty(STDERR_FILENO));
+    ProgressBar bar;
+    RenderControl control;
+    control.cancel = &cancel;
+    if (show_progress)
+        control.progress = [&](std::uint64_t done, std::uint64_t total) {
+            bar.update(done, total);
+        };
+    Image image = render(*scene, settings, &stats, &control);
+    bar.finish();
+
+    t0 = clock::now();
+    image.metadata.emplace_back("fsdiff:scene", o.scene);
+    write_exr(image, o.output);
+    if (!o.preview.empty())
+        write_png_preview(image, o.preview, o.exposure);
+    stats.write_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+    if (!o.stats.empty()) {
+        const std::string text = stats_json(stats, o);
+        write_atomically(o.stats, [&](const std::string& tmp) {
+            std::ofstream f(tmp);
+            f << text;
+            if (!f.flush())
+                throw Error(Error::Kind::Runtime, o.stats + ": cannot write");
+        });
+    }
+    if (!o.quiet)
+        std::fprintf(
+            stderr, "wrote %s (%dx%d, %d spp, %.2f s, %.2f Msamples/s)\n", o.output.c_str(),
+            stats.width, stats.height, stats.spp, stats.render_seconds,
+            static_cast<double>(stats.samples) / std::max(stats.render_seconds, 1e-9) * 1e-6);
+    return 0;
+}
+
+}  // namespace fsdiff::cli

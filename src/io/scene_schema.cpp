@@ -1,0 +1,143 @@
+#include "io/scene_schema.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "io/load_error.h"
+
+namespace fsdiff {
+
+namespace {
+std::string describe(const tinygltf::Value& v) {
+    if (v.IsBool())
+        return v.Get<bool>() ? "true" : "false";
+    if (v.IsInt())
+        return std::to_string(v.Get<int>());
+    if (v.IsNumber()) {
+        std::ostringstream s;
+        s << v.GetNumberAsDouble();
+        return s.str();
+    }
+    if (v.IsString())
+        return "\"" + v.Get<std::string>() + "\"";
+    if (v.IsArray())
+        return "an array of " + std::to_string(v.ArrayLen());
+    if (v.IsObject())
+        return "an object";
+    return "null";
+}
+std::string range_text(double min, double max) {
+    std::ostringstream s;
+    s.precision(15);  // integers up to 2^31 print in full, not as 1.67772e+07
+    s << "in [" << min << ", " << max << "]";
+    return s.str();
+}
+bool is_integer(const tinygltf::Value& v) {
+    if (v.IsInt())
+        return true;
+    // JSON has one number type; 4.0 written by an exporter is still an integer.
+    return v.IsNumber() && std::floor(v.GetNumberAsDouble()) == v.GetNumberAsDouble() &&
+           std::abs(v.GetNumberAsDouble()) < 2147483647.0;
+}
+}  // namespace
+
+ExtrasReader::ExtrasReader(std::string file, std::string path, const tinygltf::Value& extras)
+    : file_(std::move(file)), path_(std::move(path) + ".fsdiff") {
+    if (!extras.IsObject() || !extras.Has("fsdiff"))
+        return;
+    object_ = &extras.Get("fsdiff");
+    if (!object_->IsObject())
+        throw_input_error(file_, path_, "expected an object, got " + describe(*object_));
+}
+
+const tinygltf::Value* ExtrasReader::member(const std::string& key) {
+    known_.push_back(key);
+    if (!object_ || !object_->Has(key))
+        return nullptr;
+    return &object_->Get(key);
+}
+
+void ExtrasReader::fail(const std::string& key, const std::string& message) const {
+    throw_input_error(file_, path_ + "." + key, message);
+}
+
+std::optional<int> ExtrasReader::get_int(const std::string& key, int min, int max) {
+    const tinygltf::Value* v = member(key);
+    if (!v)
+        return std::nullopt;
+    if (!is_integer(*v) || v->GetNumberAsDouble() < min || v->GetNumberAsDouble() > max)
+        fail(key, "expected an integer " + range_text(min, max) + ", got " + describe(*v));
+    return static_cast<int>(v->GetNumberAsDouble());
+}
+
+std::optional<double> ExtrasReader::get_number(const std::string& key, double min, double max) {
+    const tinygltf::Value* v = member(key);
+    if (!v)
+        return std::nullopt;
+    const double x = v->IsNumber() ? v->GetNumberAsDouble() : 0.0;
+    if (!v->IsNumber() || !std::isfinite(x) || x < min || x > max)
+        fail(key, "expected a number " + range_text(min, max) + ", got " + describe(*v));
+    return x;
+}
+
+std::optional<bool> ExtrasReader::get_bool(const std::string& key) {
+    const tinygltf::Value* v = member(key);
+    if (!v)
+        return std::nullopt;
+    if (!v->IsBool())
+        fail(key, "expected true or false, got " + describe(*v));
+    return v->Get<bool>();
+}
+
+std::optional<std::vector<int>> ExtrasReader::get_int_array(const std::string& key, std::size_t n,
+                                                            int min, int max) {
+    const tinygltf::Value* v = member(key);
+    if (!v)
+        return std::nullopt;
+    const std::string expected =
+        "expected an array of " + std::to_string(n) + " integers " + range_text(min, max);
+    if (!v->IsArray() || v->ArrayLen() != n)
+        fail(key, expected + ", got " + describe(*v));
+    std::vector<int> out;
+    for (std::size_t i = 0; i < n; ++i) {
+        const tinygltf::Value& e = v->Get(static_cast<int>(i));
+        if (!is_integer(e) || e.GetNumberAsDouble() < min || e.GetNumberAsDouble() > max)
+            fail(key + "[" + std::to_string(i) + "]", expected + ", got " + describe(e));
+        out.push_back(static_cast<int>(e.GetNumberAsDouble()));
+    }
+    return out;
+}
+
+std::optional<vec3> ExtrasReader::get_vec3(const std::string& key, double min, double max) {
+    const tinygltf::Value* v = member(key);
+    if (!v)
+        return std::nullopt;
+    const std::string expected = "expected an array of 3 numbers " + range_text(min, max);
+    if (!v->IsArray() || v->ArrayLen() != 3)
+        fail(key, expected + ", got " + describe(*v));
+    vec3 out;
+    for (int i = 0; i < 3; ++i) {
+        const tinygltf::Value& e = v->Get(i);
+        const double x = e.IsNumber() ? e.GetNumberAsDouble() : 0.0;
+        if (!e.IsNumber() || !std::isfinite(x) || x < min || x > max)
+            fail(key + "[" + std::to_string(i) + "]", expected + ", got " + describe(e));
+        out[i] = static_cast<float>(x);
+    }
+    return out;
+}
+
+void ExtrasReader::reject_unknown_keys() const {
+    if (!object_)
+        return;
+    for (const std::string& key : object_->Keys()) {
+        if (std::find(known_.begin(), known_.end(), key) != known_.end())
+            continue;
+        std::string allowed;
+        for (const auto& k : known_)
+            allowed += (allowed.empty() ? "" : ", ") + k;
+        fail(key, "unknown key; expected one of: " + (allowed.empty() ? "(none)" : allowed));
+    }
+}
+
+}  // namespace fsdiff

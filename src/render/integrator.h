@@ -1,0 +1,33 @@
+// Unidirectional path tracing with next-event estimation and multiple
+// importance sampling (power heuristic, beta = 2) between light sampling and
+// BSDF sampling; Russian roulette after a minimum depth.
+//
+// Measures: every density is per unit solid angle at the shading point.
+// Radiance in W m^-2 sr^-1. Depth counts scattering events: with
+// max_depth = 0 only directly visible emission is seen.
+#pragma once
+
+#include <cstdint>
+
+#include "core/math.h"
+#include "core/rng.h"
+#include "fsdiff/render.h"
+#include "render/scene_data.h"
+
+namespace fsdiff {
+
+struct RayCounters {
+    std::uint64_t camera = 0, bounce = 0, shadow = 0;
+};
+
+struct IntegratorSettings {
+    int max_depth = 8;
+    int russian_roulette_depth = 3;
+    Strategy strategy = Strategy::Mis;
+};
+
+/// Radiance arriving at o along -d (d: unit direction of the camera ray).
+Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& settings, vec3 o,
+                    vec3 d, Rng& rng, RayCounters& counters);
+
+}  // namespace fsdiff

@@ -1,0 +1,160 @@
+#include "render/light.h"
+
+#include "core/warp.h"
+
+namespace fsdiff {
+
+namespace {
+
+class PointLight final : public Light {
+  public:
+    PointLight(const vec3& p, const Spectrum& intensity) : p_(p), intensity_(intensity) {}
+    LightSample sample(const vec3& ref, vec2) const override {
+        LightSample s;
+        const vec3 to = p_ - ref;
+        const float r2 = glm::dot(to, to);
+        if (!(r2 > 0.0f))
+            return s;
+        s.wi = to / std::sqrt(r2);
+        s.li = intensity_ / r2;
+        s.pdf = 1.0f;
+        s.target = p_;
+        s.delta = true;
+        return s;
+    }
+    float power(float) const override { return 4.0f * kPi * luminance(intensity_); }
+    bool is_delta() const override { return true; }
+
+  private:
+    vec3 p_;
+    Spectrum intensity_;
+};
+
+class SpotLight final : public Light {
+  public:
+    SpotLight(const vec3& p, const vec3& axis, const Spectrum& intensity, float inner, float outer)
+        : p_(p),
+          axis_(axis),
+          intensity_(intensity),
+          cos_inner_(std::cos(inner)),
+          cos_outer_(std::cos(outer)) {}
+    LightSample sample(const vec3& ref, vec2) const override {
+        LightSample s;
+        const vec3 to = p_ - ref;
+        const float r2 = glm::dot(to, to);
+        if (!(r2 > 0.0f))
+            return s;
+        s.wi = to / std::sqrt(r2);
+        const float falloff = this->falloff(glm::dot(-s.wi, axis_));
+        if (falloff <= 0.0f)
+            return s;
+        s.li = intensity_ * (falloff / r2);
+        s.pdf = 1.0f;
+        s.target = p_;
+        s.delta = true;
+        return s;
+    }
+    float power(float) const override {
+        // Exact for a hard cone at the mean angle; the light choice only needs
+        // a proportional estimate.
+        return 2.0f * kPi * (1.0f - 0.5f * (cos_inner_ + cos_outer_)) * luminance(intensity_);
+    }
+    bool is_delta() const override { return true; }
+
+  private:
+    // glTF KHR_lights_punctual's recommended falloff: a linear ramp in
+    // cos(angle) from the outer to the inner cone, squared.
+    float falloff(float cos_angle) const {
+        const float scale = 1.0f / std::max(1e-3f, cos_inner_ - cos_outer_);
+        const float ramp = clamp01((cos_angle - cos_outer_) * scale);
+        return ramp * ramp;
+    }
+    vec3 p_, axis_;
+    Spectrum intensity_;
+    float cos_inner_, cos_outer_;
+};
+
+class DirectionalLight final : public Light {
+  public:
+    DirectionalLight(const vec3& dir, const Spectrum& irradiance) : dir_(dir), e_(irradiance) {}
+    LightSample sample(const vec3&, vec2) const override {
+        LightSample s;
+        s.wi = -dir_;
+        s.li = e_;
+        s.pdf = 1.0f;
+        s.at_infinity = true;
+        s.delta = true;
+        return s;
+    }
+    float power(float scene_radius) const override {
+        return kPi * scene_radius * scene_radius * luminance(e_);
+    }
+    bool is_delta() const override { return true; }
+
+  private:
+    vec3 dir_;
+    Spectrum e_;
+};
+
+}  // namespace
+
+std::unique_ptr<Light> make_point_light(const vec3& position, const Spectrum& intensity) {
+    return std::make_unique<PointLight>(position, intensity);
+}
+std::unique_ptr<Light> make_spot_light(const vec3& position, const vec3& direction,
+                                       const Spectrum& intensity, float inner_angle,
+                                       float outer_angle) {
+    return std::make_unique<SpotLight>(position, direction, intensity, inner_angle, outer_angle);
+}
+std::unique_ptr<Light> make_directional_light(const vec3& direction, const Spectrum& irradiance) {
+    return std::make_unique<DirectionalLight>(direction, irradiance);
+}
+
+AreaLight::AreaLight(const vec3& v0, const vec3& v1, const vec3& v2, const Spectrum& radiance,
+                     bool double_sided)
+    : v0_(v0), v1_(v1), v2_(v2), radiance_(radiance), double_sided_(double_sided) {
+    const vec3 c = glm::cross(v1 - v0, v2 - v0);
+    area_ = 0.5f * glm::length(c);
+    n_ = glm::normalize(c);
+}
+
+Spectrum AreaLight::emitted(const vec3& w) const {
+    const float c = glm::dot(w, n_);
+    if (c > 0.0f || (double_sided_ && c < 0.0f))
+        return radiance_;
+    return Spectrum(0.0f);
+}
+
+LightSample AreaLight::sample(const vec3& ref, vec2 u) const {
+    LightSample s;
+    const vec2 b = square_to_triangle(u);
+    const SurfacePoint sp = surface_point(v0_, v1_, v2_, b.x, b.y);
+    const vec3 to = sp.p - ref;
+    const float r2 = glm::dot(to, to);
+    if (!(r2 > 0.0f))
+        return s;
+    s.wi = to / std::sqrt(r2);
+    const float cos_l = std::abs(glm::dot(s.wi, n_));
+    if (!(cos_l > 0.0f))
+        return s;
+    s.li = emitted(-s.wi);
+    if (is_black(s.li))
+        return s;
+    s.pdf = r2 / (cos_l * area_);
+    s.target = offset_ray_origin(sp, n_, -s.wi);
+    return s;
+}
+
+float AreaLight::pdf(const vec3& ref, const vec3& p_light, const vec3& wi) const {
+    const vec3 to = p_light - ref;
+    const float cos_l = std::abs(glm::dot(wi, n_));
+    if (!(cos_l > 0.0f) || is_black(emitted(-wi)))
+        return 0.0f;
+    return glm::dot(to, to) / (cos_l * area_);
+}
+
+float AreaLight::power(float) const {
+    return (double_sided_ ? 2.0f : 1.0f) * kPi * area_ * luminance(radiance_);
+}
+
+}  // namespace fsdiff

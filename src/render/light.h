@@ -1,0 +1,70 @@
+// Lights, in radiometric units (docs/SCENE_FORMAT.md, "Lights"):
+//  - point:       radiant intensity I (W/sr) times colour, isotropic
+//  - spot:        intensity I (W/sr) on the axis, glTF's smooth cone falloff
+//                 between inner and outer angle (squared linear ramp in cos)
+//  - directional: irradiance E (W/m^2) on a surface facing the light
+//  - area:        one emissive triangle of radiance Le (W m^-2 sr^-1), from
+//                 its front side (both sides for double-sided materials)
+// All directions are world space, unit length.
+#pragma once
+
+#include <limits>
+#include <memory>
+
+#include "core/math.h"
+#include "geometry/ray_offset.h"
+
+namespace fsdiff {
+
+struct LightSample {
+    vec3 wi;            ///< from the reference point towards the light
+    Spectrum li{0.0f};  ///< incident radiance, or for delta lights I/r^2 or E
+    float pdf = 0.0f;   ///< solid-angle density at the reference point; 1 for delta lights
+    /// Shadow ray: from the reference point's offset origin to `target`
+    /// (already offset off the light's surface), or to infinity.
+    vec3 target{0.0f};
+    bool at_infinity = false;
+    bool delta = false;
+};
+
+class Light {
+  public:
+    virtual ~Light() = default;
+    /// Samples incident light at world point `ref`; pdf 0 means no sample.
+    virtual LightSample sample(const vec3& ref, vec2 u) const = 0;
+    /// Total emitted power estimate (W), used to choose lights.
+    virtual float power(float scene_radius) const = 0;
+    virtual bool is_delta() const = 0;
+};
+
+std::unique_ptr<Light> make_point_light(const vec3& position, const Spectrum& intensity);
+/// `direction` is the cone axis (unit), angles in radians, 0 <= inner < outer <= pi/2.
+std::unique_ptr<Light> make_spot_light(const vec3& position, const vec3& direction,
+                                       const Spectrum& intensity, float inner_angle,
+                                       float outer_angle);
+/// `direction` is the direction the light travels (unit).
+std::unique_ptr<Light> make_directional_light(const vec3& direction, const Spectrum& irradiance);
+
+/// One emissive triangle. Its vertices are copied.
+class AreaLight final : public Light {
+  public:
+    AreaLight(const vec3& v0, const vec3& v1, const vec3& v2, const Spectrum& radiance,
+              bool double_sided);
+    LightSample sample(const vec3& ref, vec2 u) const override;
+    float power(float scene_radius) const override;
+    bool is_delta() const override { return false; }
+
+    /// Radiance leaving the triangle towards direction w (pointing away from it).
+    Spectrum emitted(const vec3& w) const;
+    /// Solid-angle density with which sample() picks the point `p_light`
+    /// (on this triangle) seen from `ref`, along direction wi = unit(p_light - ref).
+    float pdf(const vec3& ref, const vec3& p_light, const vec3& wi) const;
+
+  private:
+    vec3 v0_, v1_, v2_, n_;  // n_: unit front normal
+    float area_;
+    Spectrum radiance_;
+    bool double_sided_;
+};
+
+}  // namespace fsdiff

@@ -1,0 +1,189 @@
+// fsdiff::render: the camera, the tiles, the threads and the film.
+//
+// Work is split into 16x16-pixel tiles scheduled by TBB. Each pixel sample
+// draws from its own random stream (core/rng.h) and each pixel's samples are
+// summed in sample order by one thread, so the image is bit-identical for
+// any thread count.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include "fsdiff/error.h"
+#include "fsdiff/render.h"
+#include "fsdiff/version.h"
+#include "render/camera.h"
+#include "render/integrator.h"
+#include "render/scene_data.h"
+
+namespace fsdiff {
+
+namespace {
+
+constexpr int kTileSize = 16;
+constexpr int kMaxResolution = 1 << 15;
+
+const CameraDesc& select_camera(const detail::SceneData& scene, const std::string& name,
+                                CameraDesc& fallback) {
+    if (name.empty()) {
+        if (!scene.cameras.empty())
+            return scene.cameras.front();
+        fallback = detail::default_camera(scene);
+        return fallback;
+    }
+    for (const auto& c : scene.cameras)
+        if (c.name == name || c.node_name == name)
+            return c;
+    std::string known;
+    for (const auto& c : scene.cameras)
+        known += (known.empty() ? "" : ", ") + c.name;
+    throw Error(Error::Kind::Usage, "--camera: no camera named '" + name + "' (the scene has: " +
+                                        (known.empty() ? "none" : known) + ")");
+}
+
+void check_range(const char* what, int value, int lo, int hi) {
+    if (value < lo || value > hi)
+        throw Error(Error::Kind::Usage, std::string(what) + ": expected an integer in [" +
+                                            std::to_string(lo) + ", " + std::to_string(hi) +
+                                            "], got " + std::to_string(value));
+}
+
+}  // namespace
+
+Image render(const Scene& scene_handle, const RenderSettings& settings, RenderStats* stats_out,
+             const RenderControl* control) {
+    const detail::SceneData& scene = scene_handle.data();
+    const auto& defaults = scene.defaults;
+
+    CameraDesc fallback;
+    const CameraDesc& cam_desc = select_camera(scene, settings.camera, fallback);
+    const int spp = settings.spp.value_or(defaults.spp.value_or(16));
+    const int max_depth = settings.max_depth.value_or(defaults.max_depth.value_or(8));
+    int width = 640, height = 0;
+    if (settings.width) {
+        width = *settings.width;
+        height = settings.height.value_or(0);
+    } else if (defaults.width) {
+        width = *defaults.width;
+        height = defaults.height.value_or(0);
+    }
+    if (height == 0)  // not given: keep the camera's own aspect ratio
+        height = std::max(1, static_cast<int>(std::lround(width / cam_desc.natural_aspect())));
+    check_range("spp", spp, 1, 1 << 24);
+    check_range("max-depth", max_depth, 0, 1024);
+    check_range("width", width, 1, kMaxResolution);
+    check_range("height", height, 1, kMaxResolution);
+    const int threads = settings.threads > 0
+                            ? settings.threads
+                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    check_range("threads", threads, 1, 4096);
+
+    const Camera camera(cam_desc, width, height);
+    IntegratorSettings integrator;
+    integrator.max_depth = max_depth;
+    integrator.russian_roulette_depth = settings.russian_roulette_depth;
+    integrator.strategy = settings.strategy;
+
+    Image image;
+    image.width = width;
+    image.height = height;
+    image.channel_names = {"R", "G", "B"};
+    image.pixels.assign(static_cast<std::size_t>(width) * height * 3, 0.0f);
+
+    const int tiles_x = (width + kTileSize - 1) / kTileSize;
+    const int tiles_y = (height + kTileSize - 1) / kTileSize;
+    const int tile_count = tiles_x * tiles_y;
+    std::atomic<std::uint64_t> samples_done{0};
+    const std::uint64_t samples_total = static_cast<std::uint64_t>(width) * height * spp;
+    std::atomic<std::uint64_t> camera_rays{0}, bounce_rays{0}, shadow_rays{0}, invalid{0};
+    std::atomic<bool> cancelled{false};
+    std::mutex progress_mutex;
+
+    const auto t0 = std::chrono::steady_clock::now();
+    // An arena of `threads` slots (the calling thread included) bounds this
+    // render's parallelism without touching TBB's process-wide settings.
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+        tbb::parallel_for(
+            tbb::blocked_range<int>(0, tile_count, 1),
+            [&](const tbb::blocked_range<int>& range) {
+                for (int tile = range.begin(); tile != range.end(); ++tile) {
+                    if (control && control->cancel && control->cancel->load()) {
+                        cancelled = true;
+                        return;
+                    }
+                    RayCounters counters;
+                    std::uint64_t bad = 0;
+                    const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
+                    const int x1 = std::min(x0 + kTileSize, width);
+                    const int y1 = std::min(y0 + kTileSize, height);
+                    for (int y = y0; y < y1; ++y) {
+                        for (int x = x0; x < x1; ++x) {
+                            const auto pixel = static_cast<std::uint64_t>(y) * width + x;
+                            dvec3 sum(0.0);
+                            for (int s = 0; s < spp; ++s) {
+                                Rng rng = Rng::for_sample(settings.seed, pixel,
+                                                          static_cast<std::uint64_t>(s));
+                                const vec2 raster(static_cast<float>(x) + rng.uniform(),
+                                                  static_cast<float>(y) + rng.uniform());
+                                const CameraRay ray = camera.generate(raster);
+                                const Spectrum l =
+                                    trace_path(scene, integrator, ray.o, ray.d, rng, counters);
+                                if (is_finite(l))
+                                    sum += dvec3(l);
+                                else
+                                    ++bad;
+                            }
+                            const dvec3 mean = sum / static_cast<double>(spp);
+                            for (int c = 0; c < 3; ++c)
+                                image.pixels[pixel * 3 + c] = static_cast<float>(mean[c]);
+                        }
+                    }
+                    camera_rays += counters.camera;
+                    bounce_rays += counters.bounce;
+                    shadow_rays += counters.shadow;
+                    invalid += bad;
+                    const std::uint64_t done = samples_done +=
+                        static_cast<std::uint64_t>(x1 - x0) * (y1 - y0) * spp;
+                    if (control && control->progress) {
+                        std::lock_guard<std::mutex> lock(progress_mutex);
+                        control->progress(done, samples_total);
+                    }
+                }
+            },
+            tbb::simple_partitioner());
+    });
+    if (cancelled)
+        throw Cancelled();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    image.metadata = {{"Software", std::string("fsdiff ") + version_string()},
+                      {"fsdiff:spp", std::to_string(spp)},
+                      {"fsdiff:seed", std::to_string(settings.seed)},
+                      {"fsdiff:max_depth", std::to_string(max_depth)},
+                      {"fsdiff:camera", cam_desc.name},
+                      {"fsdiff:render_seconds", std::to_string(seconds)},
+                      {"fsdiff:unit", "radiance W m^-2 sr^-1"}};
+    if (stats_out) {
+        RenderStats& st = *stats_out;
+        st.render_seconds = seconds;
+        st.camera_rays = camera_rays;
+        st.bounce_rays = bounce_rays;
+        st.shadow_rays = shadow_rays;
+        st.samples = samples_total;
+        st.invalid_samples = invalid;
+        st.threads = threads;
+        st.width = width;
+        st.height = height;
+        st.spp = spp;
+        st.max_depth = max_depth;
+    }
+    return image;
+}
+
+}  // namespace fsdiff

@@ -1,0 +1,93 @@
+#include "tests/support/cli_runner.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+
+namespace fsdiff::test {
+
+namespace {
+
+struct Child {
+    pid_t pid;
+    int out_fd;
+};
+
+Child spawn(const std::vector<std::string>& args) {
+    int fds[2];
+    if (pipe(fds) != 0)
+        throw std::runtime_error("pipe failed");
+    const pid_t pid = fork();
+    if (pid < 0)
+        throw std::runtime_error("fork failed");
+    if (pid == 0) {
+        dup2(fds[1], STDOUT_FILENO);
+        dup2(fds[1], STDERR_FILENO);
+        close(fds[0]);
+        close(fds[1]);
+        const int devnull = open("/dev/null", O_RDONLY);
+        if (devnull >= 0)
+            dup2(devnull, STDIN_FILENO);
+        std::vector<char*> argv;
+        std::string exe = FSDIFF_CLI_PATH;
+        argv.push_back(exe.data());
+        std::vector<std::string> copy = args;
+        for (auto& a : copy)
+            argv.push_back(a.data());
+        argv.push_back(nullptr);
+        execv(exe.c_str(), argv.data());
+        _exit(127);
+    }
+    close(fds[1]);
+    return {pid, fds[0]};
+}
+
+CliResult finish(const Child& child) {
+    CliResult r;
+    char buf[4096];
+    ssize_t n;
+    while ((n = read(child.out_fd, buf, sizeof buf)) > 0)
+        r.output.append(buf, static_cast<std::size_t>(n));
+    close(child.out_fd);
+    int status = 0;
+    waitpid(child.pid, &status, 0);
+    if (WIFEXITED(status))
+        r.exit_code = WEXITSTATUS(status);
+    else if (WIFSIGNALED(status))
+        r.exit_code = 128 + WTERMSIG(status);
+    return r;
+}
+
+}  // namespace
+
+CliResult run_cli(const std::vector<std::string>& args) {
+    return finish(spawn(args));
+}
+
+CliResult run_cli_interrupted(const std::vector<std::string>& args, double delay_seconds) {
+    const Child child = spawn(args);
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay_seconds));
+    kill(child.pid, SIGINT);
+    return finish(child);
+}
+
+std::string temp_dir(const std::string& name) {
+    namespace fs = std::filesystem;
+    const fs::path dir =
+        fs::temp_directory_path() / ("fsdiff_tests_" + std::to_string(getpid())) / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir.string();
+}
+
+std::string source_path(const std::string& relative) {
+    return std::string(FSDIFF_SOURCE_DIR) + "/" + relative;
+}
+
+}  // namespace fsdiff::test

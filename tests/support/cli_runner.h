@@ -1,0 +1,26 @@
+// Runs the fsdiff executable for end-to-end tests.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace fsdiff::test {
+
+struct CliResult {
+    int exit_code = -1;  ///< the process's exit status; 128 + N if killed by signal N
+    std::string output;  ///< stdout and stderr, interleaved
+};
+
+/// Runs `fsdiff ARGS...` (no shell: arguments are passed as they are).
+CliResult run_cli(const std::vector<std::string>& args);
+
+/// Starts `fsdiff ARGS...`, sends SIGINT after `delay_seconds`, waits.
+CliResult run_cli_interrupted(const std::vector<std::string>& args, double delay_seconds);
+
+/// A fresh empty directory under the build's temporary area.
+std::string temp_dir(const std::string& name);
+
+/// Absolute path of a file in the source tree.
+std::string source_path(const std::string& relative);
+
+}  // namespace fsdiff::test

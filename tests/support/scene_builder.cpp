@@ -1,0 +1,83 @@
+#include "tests/support/scene_builder.h"
+
+namespace fsdiff::test {
+
+SceneBuilder::SceneBuilder() : data_(std::make_unique<detail::SceneData>()) {}
+
+int SceneBuilder::material(std::unique_ptr<Bsdf> bsdf, const Spectrum& emission,
+                           bool double_sided) {
+    detail::Material m;
+    m.name = "material" + std::to_string(data_->materials.size());
+    m.bsdf = std::move(bsdf);
+    m.emission = emission;
+    m.double_sided = double_sided;
+    data_->materials.push_back(std::move(m));
+    return static_cast<int>(data_->materials.size() - 1);
+}
+
+void SceneBuilder::quad(const vec3& corner, const vec3& u, const vec3& v, int material) {
+    Mesh mesh;
+    mesh.name = "quad" + std::to_string(data_->meshes.size());
+    mesh.positions = {corner, corner + u, corner + u + v, corner + v};
+    mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+    mesh.material = material;
+    data_->meshes.push_back(std::move(mesh));
+}
+
+void SceneBuilder::box_inward(const vec3& lo, const vec3& hi, int material) {
+    const vec3 d = hi - lo;
+    const vec3 x(d.x, 0, 0), y(0, d.y, 0), z(0, 0, d.z);
+    quad(lo, z, x, material);      // floor (y = lo), normal +y
+    quad(lo + y, x, z, material);  // ceiling, normal -y
+    quad(lo, x, y, material);      // back (z = lo), normal +z
+    quad(lo + z, y, x, material);  // front, normal -z
+    quad(lo, y, z, material);      // left (x = lo), normal +x
+    quad(lo + x, z, y, material);  // right, normal -x
+}
+
+void SceneBuilder::point_light(const vec3& position, const Spectrum& intensity) {
+    data_->lights.push_back(make_point_light(position, intensity));
+    ++data_->summary.point_lights;
+}
+
+mat4 look_along(const vec3& eye, const vec3& forward, const vec3& up) {
+    const vec3 f = glm::normalize(forward);
+    const vec3 r = glm::normalize(glm::cross(f, up));
+    const vec3 u = glm::cross(r, f);
+    mat4 m(1.0f);
+    m[0] = vec4(r, 0);
+    m[1] = vec4(u, 0);
+    m[2] = vec4(-f, 0);
+    m[3] = vec4(eye, 1);
+    return m;
+}
+
+void SceneBuilder::orthographic_camera(const vec3& eye, const vec3& forward, const vec3& up,
+                                       float ymag) {
+    CameraDesc c;
+    c.name = "ortho" + std::to_string(data_->cameras.size());
+    c.orthographic = true;
+    c.ymag = ymag;
+    c.xmag = ymag;
+    c.to_world = look_along(eye, forward, up);
+    data_->cameras.push_back(c);
+}
+
+void SceneBuilder::perspective_camera(const vec3& eye, const vec3& forward, const vec3& up,
+                                      float yfov) {
+    CameraDesc c;
+    c.name = "persp" + std::to_string(data_->cameras.size());
+    c.yfov = yfov;
+    c.aspect = 1.0f;
+    c.to_world = look_along(eye, forward, up);
+    data_->cameras.push_back(c);
+}
+
+std::shared_ptr<Scene> SceneBuilder::build() {
+    detail::finalize(*data_);
+    auto scene = std::make_shared<Scene>(std::move(data_));
+    data_ = std::make_unique<detail::SceneData>();
+    return scene;
+}
+
+}  // namespace fsdiff::test

@@ -1,0 +1,40 @@
+// Builds scenes in C++ for tests, without going through glTF.
+#pragma once
+
+#include <memory>
+
+#include "fsdiff/scene.h"
+#include "render/scene_data.h"
+#include "shaders/registry.h"
+
+namespace fsdiff::test {
+
+class SceneBuilder {
+  public:
+    SceneBuilder();
+
+    /// Returns the material index.
+    int material(std::unique_ptr<Bsdf> bsdf, const Spectrum& emission = Spectrum(0.0f),
+                 bool double_sided = false);
+    /// A parallelogram corner, corner+u, corner+u+v, corner+v; front normal u x v.
+    void quad(const vec3& corner, const vec3& u, const vec3& v, int material);
+    /// An axis-aligned box whose faces point inwards (an enclosure).
+    void box_inward(const vec3& lo, const vec3& hi, int material);
+    void point_light(const vec3& position, const Spectrum& intensity);
+    /// Orthographic camera at `eye` looking along `forward` with `up`, half
+    /// height `ymag` (half width follows the image aspect).
+    void orthographic_camera(const vec3& eye, const vec3& forward, const vec3& up, float ymag);
+    void perspective_camera(const vec3& eye, const vec3& forward, const vec3& up, float yfov);
+
+    detail::SceneData& data() { return *data_; }
+    /// Finalises (lights, BVH) and hands the scene over; the builder is empty afterwards.
+    std::shared_ptr<Scene> build();
+
+  private:
+    std::unique_ptr<detail::SceneData> data_;
+};
+
+/// Camera-to-world matrix of a camera at `eye` looking along `forward`.
+mat4 look_along(const vec3& eye, const vec3& forward, const vec3& up);
+
+}  // namespace fsdiff::test

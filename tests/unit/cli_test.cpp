@@ -1,0 +1,91 @@
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "fsdiff/image_io.h"
+#include "fsdiff/version.h"
+#include "tests/support/cli_runner.h"
+
+using namespace fsdiff;
+using namespace fsdiff::test;
+namespace fs = std::filesystem;
+
+namespace {
+std::string metadata(const Image& image, const std::string& key) {
+    for (const auto& [k, v] : image.metadata)
+        if (k == key)
+            return v;
+    return "";
+}
+}  // namespace
+
+TEST_CASE("cli: --version and --help", "[cli]") {
+    const CliResult v = run_cli({"--version"});
+    CHECK(v.exit_code == 0);
+    CHECK(v.output.find(version_string()) != std::string::npos);
+    const CliResult h = run_cli({"--help"});
+    CHECK(h.exit_code == 0);
+    CHECK(h.output.find("render") != std::string::npos);
+    const CliResult rh = run_cli({"render", "--help"});
+    CHECK(rh.exit_code == 0);
+    for (const char* flag : {"--spp", "--threads", "--seed", "--max-depth", "--resolution",
+                             "--camera", "--preview", "--stats", "--quiet", "--progress"})
+        CHECK(rh.output.find(flag) != std::string::npos);
+}
+
+TEST_CASE("cli: render writes the EXR with metadata, the PNG and the stats", "[cli]") {
+    const std::string dir = temp_dir("cli_render");
+    const std::string exr = dir + "/out.exr", png = dir + "/out.png", json = dir + "/stats.json";
+    const CliResult r =
+        run_cli({"render", source_path("tests/inputs/valid_small.gltf"), "-o", exr, "--preview",
+                 png, "--stats", json, "--spp", "3", "--seed", "11", "--resolution", "24x16",
+                 "--threads", "2", "--max-depth", "2", "--quiet"});
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.output.empty());  // --quiet
+    const Image image = read_image(exr);
+    CHECK(image.width == 24);
+    CHECK(image.height == 16);
+    CHECK(image.channels() == 3);
+    CHECK(metadata(image, "fsdiff:spp") == "3");
+    CHECK(metadata(image, "fsdiff:seed") == "11");
+    CHECK(metadata(image, "fsdiff:scene").find("valid_small.gltf") != std::string::npos);
+    CHECK(!metadata(image, "fsdiff:render_seconds").empty());
+    CHECK(metadata(image, "Software").find(version_string()) != std::string::npos);
+    const Image preview = read_image(png);
+    CHECK(preview.width == 24);
+    std::ifstream in(json);
+    const auto stats = nlohmann::json::parse(in);
+    CHECK(stats["spp"] == 3);
+    CHECK(stats["threads"] == 2);
+    CHECK(stats["rays"]["camera"] == 24 * 16 * 3);
+    CHECK(stats["rays"]["total"].get<double>() >= 24 * 16 * 3);
+    CHECK(stats["samples_per_second"].get<double>() > 0);
+    for (const char* phase : {"load", "build", "render", "write"})
+        CHECK(stats["seconds"].contains(phase));
+    // No temporaries left behind.
+    for (const auto& e : fs::directory_iterator(dir))
+        CHECK(e.path().filename().string().find(".partial-") == std::string::npos);
+}
+
+TEST_CASE("cli: the scene's camera is selectable by name", "[cli]") {
+    const std::string dir = temp_dir("cli_camera");
+    const CliResult ok =
+        run_cli({"render", source_path("scenes/cornell_box.gltf"), "-o", dir + "/a.exr", "--camera",
+                 "camera", "--spp", "1", "--resolution", "8x8", "-q"});
+    CHECK(ok.exit_code == 0);
+}
+
+TEST_CASE("cli: Ctrl-C stops the render cleanly and writes nothing", "[cli]") {
+    const std::string dir = temp_dir("cli_interrupt");
+    const std::string exr = dir + "/out.exr";
+    const CliResult r = run_cli_interrupted({"render", source_path("scenes/cornell_box.gltf"), "-o",
+                                             exr, "--spp", "100000", "--resolution", "64x64"},
+                                            1.0);
+    INFO(r.output);
+    CHECK(r.exit_code == 130);
+    CHECK(r.output.find("interrupted") != std::string::npos);
+    CHECK_FALSE(fs::exists(exr));
+    CHECK(fs::is_empty(dir));
+}

@@ -1,0 +1,1160 @@
+#!/usr/bin/env python3
+"""Generate the example glTF 2.0 scenes under scenes/ (reproducibly).
+
+    python3 tools/make_scenes.py              # writes scenes/
+    python3 tools/make_scenes.py --out DIR    # writes DIR/
+    python3 tools/make_scenes.py --check      # regenerate in a temp dir, compare
+                                              # byte for byte with scenes/ and
+                                              # validate them; exit 1 on mismatch
+    python3 tools/make_scenes.py --summary    # print world-space camera/light
+                                              # placements of the written scenes
+
+Files written (same bytes on every run: no timestamps, sorted JSON keys,
+float32 geometry, transforms rounded to 9 decimals):
+
+    cornell_box.gltf + cornell_box.bin   Cornell-box-like room (area light,
+                                         metal box, glass icosphere)
+    cornell_box.glb                      the same content as binary glTF
+    point_light_room.gltf + .bin         closed room lit by a point and a
+                                         spot light (KHR_lights_punctual)
+
+Units are metres; light units are radiometric (see docs/SCENE_FORMAT.md):
+emissive radiance = emissiveFactor * emissiveStrength in W m^-2 sr^-1,
+punctual point/spot intensity in W/sr.
+
+Besides the generator this module holds a small glTF/GLB reader and
+validator (read_gltf / validate) used by --check here and by
+tools/make_bad_inputs.py.  Python 3.11 standard library only.
+"""
+
+from __future__ import annotations
+
+import argparse
+import base64
+import json
+import math
+import struct
+import sys
+import tempfile
+from pathlib import Path
+
+GENERATOR = "fsdiff tools/make_scenes.py"
+
+# glTF constants
+FLOAT = 5126
+UNSIGNED_BYTE = 5121
+UNSIGNED_SHORT = 5123
+UNSIGNED_INT = 5125
+ARRAY_BUFFER = 34962
+ELEMENT_ARRAY_BUFFER = 34963
+MODE_TRIANGLES = 4
+
+COMPONENT_SIZE = {5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4}
+COMPONENT_FMT = {5120: "b", 5121: "B", 5122: "h", 5123: "H", 5125: "I", 5126: "f"}
+TYPE_COUNT = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT2": 4, "MAT3": 9, "MAT4": 16}
+MODE_NAMES = {0: "POINTS", 1: "LINES", 2: "LINE_LOOP", 3: "LINE_STRIP",
+              4: "TRIANGLES", 5: "TRIANGLE_STRIP", 6: "TRIANGLE_FAN"}
+
+GLB_MAGIC = b"glTF"
+GLB_JSON = 0x4E4F534A
+GLB_BIN = 0x004E4942
+
+# Extensions fsdiff reads (what the validator accepts in extensionsRequired).
+SUPPORTED_EXTENSIONS = (
+    "KHR_lights_punctual",
+    "KHR_materials_emissive_strength",
+    "KHR_materials_ior",
+    "KHR_materials_transmission",
+)
+
+# Keys of scenes[*].extras.fsdiff and their checks.
+SCENE_EXTRAS_KEYS = ("max_depth", "resolution", "spp")
+
+
+# --------------------------------------------------------------------------
+# small vector helpers (float64; geometry is rounded to float32 when packed)
+
+def f32(x: float) -> float:
+    """Round a Python float to the nearest float32 value."""
+    return struct.unpack("<f", struct.pack("<f", x))[0]
+
+
+def sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def add(a, b):
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+
+def scale3(a, s):
+    return (a[0] * s, a[1] * s, a[2] * s)
+
+
+def dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def length(a):
+    return math.sqrt(dot(a, a))
+
+
+def normalize(a):
+    n = length(a)
+    return (a[0] / n, a[1] / n, a[2] / n)
+
+
+def r9(x: float) -> float:
+    """Round a transform value so that libm differences cannot change bytes."""
+    v = round(x, 9)
+    return 0.0 if v == 0 else v  # no "-0.0" in the JSON
+
+
+def quat_axis_angle(axis, angle):
+    """Unit quaternion [x, y, z, w] for a rotation of `angle` rad about `axis`."""
+    ax = normalize(axis)
+    s, c = math.sin(angle / 2.0), math.cos(angle / 2.0)
+    q = [ax[0] * s, ax[1] * s, ax[2] * s, c]
+    return [r9(v) for v in q]
+
+
+def quat_mul(a, b):
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    q = [aw * bx + ax * bw + ay * bz - az * by,
+         aw * by - ax * bz + ay * bw + az * bx,
+         aw * bz + ax * by - ay * bx + az * bw,
+         aw * bw - ax * bx - ay * by - az * bz]
+    return [r9(v) for v in q]
+
+
+# --------------------------------------------------------------------------
+# geometry
+
+class Geometry:
+    """Triangle list with per-vertex normals; indices may be None."""
+
+    def __init__(self):
+        self.positions: list[tuple] = []
+        self.normals: list[tuple] = []
+        self.indices: list[int] | None = []
+
+    def add_quad(self, p0, p1, p2, p3, expect_normal=None):
+        """Quad p0..p3 counter-clockwise seen from its front side."""
+        n = normalize(cross(sub(p1, p0), sub(p2, p0)))
+        if expect_normal is not None:
+            assert dot(n, normalize(expect_normal)) > 0.999, (p0, p1, p2, p3, n, expect_normal)
+        base = len(self.positions)
+        self.positions += [p0, p1, p2, p3]
+        self.normals += [n] * 4
+        self.indices += [base, base + 1, base + 2, base, base + 2, base + 3]
+        return self
+
+    def merge(self, other: "Geometry"):
+        base = len(self.positions)
+        self.positions += other.positions
+        self.normals += other.normals
+        self.indices += [base + i for i in other.indices]
+        return self
+
+
+def box_quad_xz(y, x0, x1, z0, z1, up: bool) -> Geometry:
+    """Horizontal quad at height y; normal +Y if up else -Y."""
+    g = Geometry()
+    if up:
+        g.add_quad((x0, y, z1), (x1, y, z1), (x1, y, z0), (x0, y, z0), (0, 1, 0))
+    else:
+        g.add_quad((x0, y, z0), (x1, y, z0), (x1, y, z1), (x0, y, z1), (0, -1, 0))
+    return g
+
+
+def unit_cube() -> Geometry:
+    """Cube [-0.5, 0.5]^3, 24 vertices, outward normals, flat faces."""
+    h = 0.5
+    g = Geometry()
+    g.add_quad((-h, -h, h), (h, -h, h), (h, h, h), (-h, h, h), (0, 0, 1))      # +Z
+    g.add_quad((h, -h, -h), (-h, -h, -h), (-h, h, -h), (h, h, -h), (0, 0, -1))  # -Z
+    g.add_quad((h, -h, h), (h, -h, -h), (h, h, -h), (h, h, h), (1, 0, 0))      # +X
+    g.add_quad((-h, -h, -h), (-h, -h, h), (-h, h, h), (-h, h, -h), (-1, 0, 0))  # -X
+    g.add_quad((-h, h, h), (h, h, h), (h, h, -h), (-h, h, -h), (0, 1, 0))      # +Y
+    g.add_quad((-h, -h, -h), (h, -h, -h), (h, -h, h), (-h, -h, h), (0, -1, 0))  # -Y
+    return g
+
+
+def icosphere(subdivisions: int) -> Geometry:
+    """Unit icosphere, CCW outward, smooth normals (= positions)."""
+    t = (1.0 + math.sqrt(5.0)) / 2.0
+    verts = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0),
+             (0, -1, t), (0, 1, t), (0, -1, -t), (0, 1, -t),
+             (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
+    verts = [normalize(v) for v in verts]
+    faces = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11),
+             (1, 5, 9), (5, 11, 4), (11, 10, 2), (10, 7, 6), (7, 1, 8),
+             (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9),
+             (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1)]
+    for _ in range(subdivisions):
+        cache: dict[tuple[int, int], int] = {}
+
+        def mid(a, b):
+            key = (min(a, b), max(a, b))
+            if key not in cache:
+                cache[key] = len(verts)
+                verts.append(normalize(scale3(add(verts[a], verts[b]), 0.5)))
+            return cache[key]
+
+        new_faces = []
+        for a, b, c in faces:
+            ab, bc, ca = mid(a, b), mid(b, c), mid(c, a)
+            new_faces += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
+        faces = new_faces
+    g = Geometry()
+    g.positions = list(verts)
+    g.normals = list(verts)
+    for a, b, c in faces:
+        fn = cross(sub(verts[b], verts[a]), sub(verts[c], verts[a]))
+        centroid = scale3(add(add(verts[a], verts[b]), verts[c]), 1.0 / 3.0)
+        assert dot(fn, centroid) > 0, "icosphere face not CCW outward"
+        g.indices += [a, b, c]
+    return g
+
+
+def square_pyramid_nonindexed(base: float, height: float) -> Geometry:
+    """Square pyramid standing on y=0, apex at (0, height, 0); a plain
+    triangle list (indices None), flat normals, CCW outward."""
+    h = base / 2.0
+    apex = (0.0, height, 0.0)
+    c = [(-h, 0.0, h), (h, 0.0, h), (h, 0.0, -h), (-h, 0.0, -h)]  # CCW seen from +Y
+    tris = []
+    for i in range(4):
+        tris.append((c[i], c[(i + 1) % 4], apex))          # sides
+    tris.append((c[0], c[2], c[1]))                       # bottom, facing -Y
+    tris.append((c[0], c[3], c[2]))
+    g = Geometry()
+    g.indices = None
+    centre = (0.0, height / 3.0, 0.0)
+    for a, b, cc in tris:
+        n = normalize(cross(sub(b, a), sub(cc, a)))
+        assert dot(n, sub(scale3(add(add(a, b), cc), 1.0 / 3.0), centre)) > 0
+        g.positions += [a, b, cc]
+        g.normals += [n, n, n]
+    return g
+
+
+# --------------------------------------------------------------------------
+# glTF document builder
+
+class GltfBuilder:
+    """Builds one glTF document with a single buffer.  Every bufferView
+    starts on a 4-byte boundary; the buffer length is a multiple of 4."""
+
+    LISTS = ("accessors", "bufferViews", "cameras", "materials", "meshes", "nodes", "scenes")
+
+    def __init__(self):
+        self.bin = bytearray()
+        self.lists: dict[str, list] = {k: [] for k in self.LISTS}
+        self.lights: list[dict] = []
+        self.extensions_used: set[str] = set()
+
+    def _push(self, kind, obj) -> int:
+        self.lists[kind].append(obj)
+        return len(self.lists[kind]) - 1
+
+    def _align(self, n=4):
+        while len(self.bin) % n:
+            self.bin.append(0)
+
+    # --- raw data
+    def add_view(self, data: bytes, target=None, stride=None) -> int:
+        self._align(4)
+        view = {"buffer": 0, "byteOffset": len(self.bin), "byteLength": len(data)}
+        if stride is not None:
+            view["byteStride"] = stride
+        if target is not None:
+            view["target"] = target
+        self.bin += data
+        return self._push("bufferViews", view)
+
+    def add_accessor(self, view, component, count, type_, byte_offset=0, vmin=None, vmax=None):
+        acc = {"bufferView": view, "componentType": component, "count": count, "type": type_}
+        if byte_offset:
+            acc["byteOffset"] = byte_offset
+        if vmin is not None:
+            acc["min"] = vmin
+            acc["max"] = vmax
+        return self._push("accessors", acc)
+
+    @staticmethod
+    def bounds(points):
+        """Per-component min/max of float32-rounded finite values."""
+        lo, hi = [], []
+        for k in range(3):
+            vals = [f32(p[k]) for p in points if math.isfinite(f32(p[k]))]
+            lo.append(min(vals))
+            hi.append(max(vals))
+        return lo, hi
+
+    def add_vec3(self, points, with_bounds: bool) -> int:
+        data = b"".join(struct.pack("<3f", *p) for p in points)
+        view = self.add_view(data, ARRAY_BUFFER)
+        lo, hi = self.bounds(points) if with_bounds else (None, None)
+        return self.add_accessor(view, FLOAT, len(points), "VEC3", vmin=lo, vmax=hi)
+
+    def add_interleaved_pn(self, points, normals) -> tuple[int, int]:
+        """POSITION and NORMAL interleaved in one bufferView, byteStride 24."""
+        data = b"".join(struct.pack("<6f", *p, *n) for p, n in zip(points, normals))
+        view = self.add_view(data, ARRAY_BUFFER, stride=24)
+        lo, hi = self.bounds(points)
+        pos = self.add_accessor(view, FLOAT, len(points), "VEC3", vmin=lo, vmax=hi)
+        nrm = self.add_accessor(view, FLOAT, len(points), "VEC3", byte_offset=12)
+        return pos, nrm
+
+    def add_indices(self, indices, component=UNSIGNED_SHORT) -> int:
+        fmt = "<%d%s" % (len(indices), COMPONENT_FMT[component])
+        view = self.add_view(struct.pack(fmt, *indices), ELEMENT_ARRAY_BUFFER)
+        return self.add_accessor(view, component, len(indices), "SCALAR")
+
+    def add_geometry(self, g: Geometry, index_component=UNSIGNED_SHORT, interleaved=False):
+        """Returns the attributes dict and indices accessor (or None)."""
+        if interleaved:
+            pos, nrm = self.add_interleaved_pn(g.positions, g.normals)
+        else:
+            pos = self.add_vec3(g.positions, True)
+            nrm = self.add_vec3(g.normals, False)
+        idx = None if g.indices is None else self.add_indices(g.indices, index_component)
+        return {"NORMAL": nrm, "POSITION": pos}, idx
+
+    # --- objects
+    def add_material(self, name, base, metallic=0.0, roughness=1.0, emissive=None,
+                     emissive_strength=None, transmission=None, ior=None, extras=None) -> int:
+        m = {"name": name,
+             "pbrMetallicRoughness": {"baseColorFactor": list(base) + [1.0] if len(base) == 3 else list(base),
+                                      "metallicFactor": metallic,
+                                      "roughnessFactor": roughness}}
+        ext = {}
+        if emissive is not None:
+            m["emissiveFactor"] = list(emissive)
+        if emissive_strength is not None:
+            ext["KHR_materials_emissive_strength"] = {"emissiveStrength": emissive_strength}
+        if transmission is not None:
+            ext["KHR_materials_transmission"] = {"transmissionFactor": transmission}
+        if ior is not None:
+            ext["KHR_materials_ior"] = {"ior": ior}
+        if ext:
+            m["extensions"] = ext
+            self.extensions_used.update(ext)
+        if extras is not None:
+            m["extras"] = extras
+        return self._push("materials", m)
+
+    def add_mesh(self, name, primitives) -> int:
+        """primitives: list of (attributes, indices or None, material, mode or None)."""
+        prims = []
+        for attrs, idx, mat, *rest in primitives:
+            p = {"attributes": dict(attrs), "material": mat}
+            if idx is not None:
+                p["indices"] = idx
+            mode = rest[0] if rest else None
+            if mode is not None:
+                p["mode"] = mode
+            prims.append(p)
+        return self._push("meshes", {"name": name, "primitives": prims})
+
+    def add_camera(self, name, yfov, aspect, znear, zfar=None) -> int:
+        persp = {"aspectRatio": aspect, "yfov": yfov, "znear": znear}
+        if zfar is not None:
+            persp["zfar"] = zfar
+        return self._push("cameras", {"name": name, "perspective": persp, "type": "perspective"})
+
+    def add_light(self, light: dict) -> int:
+        self.extensions_used.add("KHR_lights_punctual")
+        self.lights.append(light)
+        return len(self.lights) - 1
+
+    def add_node(self, name, mesh=None, camera=None, light=None, translation=None,
+                 rotation=None, scale=None, children=None) -> int:
+        n = {"name": name}
+        if mesh is not None:
+            n["mesh"] = mesh
+        if camera is not None:
+            n["camera"] = camera
+        if light is not None:
+            n["extensions"] = {"KHR_lights_punctual": {"light": light}}
+        if translation is not None:
+            n["translation"] = [r9(v) for v in translation]
+        if rotation is not None:
+            n["rotation"] = list(rotation)
+        if scale is not None:
+            n["scale"] = [r9(v) for v in scale]
+        if children:
+            n["children"] = list(children)
+        return self._push("nodes", n)
+
+    def add_scene(self, name, nodes, extras=None) -> int:
+        s = {"name": name}
+        if nodes:
+            s["nodes"] = list(nodes)
+        if extras is not None:
+            s["extras"] = extras
+        return self._push("scenes", s)
+
+    # --- output
+    def build(self, uri: str | None) -> tuple[dict, bytes]:
+        """The document and the buffer.  uri None -> GLB-style buffer."""
+        self._align(4)
+        doc: dict = {"asset": {"generator": GENERATOR, "version": "2.0"}, "scene": 0}
+        for k in self.LISTS:
+            if self.lists[k]:
+                doc[k] = self.lists[k]
+        if self.bin:
+            buf = {"byteLength": len(self.bin)}
+            if uri is not None:
+                buf["uri"] = uri
+            doc["buffers"] = [buf]
+        if self.lights:
+            doc["extensions"] = {"KHR_lights_punctual": {"lights": self.lights}}
+        if self.extensions_used:
+            doc["extensionsUsed"] = sorted(self.extensions_used)
+        return doc, bytes(self.bin)
+
+
+def gltf_text(doc: dict) -> bytes:
+    return (json.dumps(doc, indent=1, sort_keys=True, allow_nan=False) + "\n").encode("ascii")
+
+
+def glb_bytes(doc: dict, bin_data: bytes) -> bytes:
+    """Binary glTF: 12-byte header, JSON chunk padded with spaces, BIN chunk
+    padded with zeros; both chunk lengths are multiples of 4."""
+    js = json.dumps(doc, sort_keys=True, separators=(",", ":"), allow_nan=False).encode("ascii")
+    js += b" " * (-len(js) % 4)
+    out = struct.pack("<II", len(js), GLB_JSON) + js
+    if bin_data:
+        b = bin_data + b"\0" * (-len(bin_data) % 4)
+        out += struct.pack("<II", len(b), GLB_BIN) + b
+    return struct.pack("<4sII", GLB_MAGIC, 2, 12 + len(out)) + out
+
+
+def data_uri(data: bytes) -> str:
+    return "data:application/octet-stream;base64," + base64.b64encode(data).decode("ascii")
+
+
+# --------------------------------------------------------------------------
+# scene 1: Cornell box
+#
+# Room x in [-0.5, 0.5] (red wall at x = -0.5, green at x = +0.5), floor
+# y = 0, ceiling y = 1, back wall z = -0.5, open side at z = +0.5.  The
+# camera sits at (0, 0.5, 1.94) with identity rotation (looking down -Z).
+
+CORNELL = {
+    "camera_position": (0.0, 0.5, 1.94),
+    "yfov": 0.69,
+    "light_y": 0.998,
+    "light_half_x": 0.125,   # 0.25 m x 0.20 m emitter
+    "light_half_z": 0.10,
+    "short_box": {"translation": (0.17, 0.15, 0.2), "yaw": -0.3, "size": (0.3, 0.3, 0.3)},
+    "tall_box": {"translation": (-0.17, 0.3, -0.13), "yaw": 0.3, "size": (0.3, 0.6, 0.3)},
+    "sphere_radius": 0.1,
+}
+
+
+def build_cornell() -> GltfBuilder:
+    C = CORNELL
+    b = GltfBuilder()
+    white = b.add_material("white", (0.73, 0.73, 0.73))
+    red = b.add_material("red", (0.63, 0.065, 0.05))
+    green = b.add_material("green", (0.14, 0.45, 0.09))
+    light_mat = b.add_material("light", (0.78, 0.78, 0.78), emissive=(1.0, 0.75, 0.45),
+                               emissive_strength=17.0)
+    metal = b.add_material("tall_box_metal", (0.91, 0.92, 0.92), metallic=1.0, roughness=0.3)
+    glass = b.add_material("glass", (1.0, 1.0, 1.0), metallic=0.0, roughness=0.0,
+                           transmission=1.0, ior=1.5)
+
+    # Walls: normals point into the room.
+    lo, hi = -0.5, 0.5
+    whites = Geometry()
+    whites.merge(box_quad_xz(0.0, lo, hi, lo, hi, up=True))                 # floor
+    whites.merge(box_quad_xz(1.0, lo, hi, lo, hi, up=False))                # ceiling
+    whites.add_quad((lo, 0, lo), (hi, 0, lo), (hi, 1, lo), (lo, 1, lo), (0, 0, 1))  # back wall
+    left = Geometry().add_quad((lo, 0, hi), (lo, 0, lo), (lo, 1, lo), (lo, 1, hi), (1, 0, 0))
+    right = Geometry().add_quad((hi, 0, lo), (hi, 0, hi), (hi, 1, hi), (hi, 1, lo), (-1, 0, 0))
+    walls = b.add_mesh("walls", [(*b.add_geometry(whites), white),
+                                 (*b.add_geometry(left), red),
+                                 (*b.add_geometry(right), green)])
+
+    # Emitter just below the ceiling, facing down.
+    lx, lz = C["light_half_x"], C["light_half_z"]
+    lamp = box_quad_xz(C["light_y"], -lx, lx, -lz, lz, up=False)
+    light_mesh = b.add_mesh("ceiling_light", [(*b.add_geometry(lamp), light_mat)])
+
+    # Boxes share one cube's accessors (two meshes, different materials).
+    cube_attrs, cube_idx = b.add_geometry(unit_cube())
+    short_mesh = b.add_mesh("short_box", [(cube_attrs, cube_idx, white)])
+    tall_mesh = b.add_mesh("tall_box", [(cube_attrs, cube_idx, metal)])
+
+    # Glass icosphere (2 subdivisions, 320 triangles), 32-bit indices.
+    ico = icosphere(2)
+    sphere_mesh = b.add_mesh("glass_sphere", [(*b.add_geometry(ico, UNSIGNED_INT), glass)])
+    r = C["sphere_radius"]
+    min_y = min(f32(p[1]) for p in ico.positions)
+    sb = C["short_box"]
+    top = sb["translation"][1] + sb["size"][1] / 2.0
+    sphere_t = (sb["translation"][0], top + 0.001 - r * min_y, sb["translation"][2])
+
+    cam = b.add_camera("camera", C["yfov"], 1.0, 0.01)
+    nodes = [
+        b.add_node("walls", mesh=walls),
+        b.add_node("ceiling_light", mesh=light_mesh),
+        b.add_node("short_box", mesh=short_mesh, translation=sb["translation"],
+                   rotation=quat_axis_angle((0, 1, 0), sb["yaw"]), scale=sb["size"]),
+        b.add_node("tall_box", mesh=tall_mesh, translation=C["tall_box"]["translation"],
+                   rotation=quat_axis_angle((0, 1, 0), C["tall_box"]["yaw"]),
+                   scale=C["tall_box"]["size"]),
+        b.add_node("glass_sphere", mesh=sphere_mesh, translation=sphere_t, scale=(r, r, r)),
+        b.add_node("camera", camera=cam, translation=C["camera_position"]),
+    ]
+    b.add_scene("cornell_box", nodes,
+                extras={"fsdiff": {"max_depth": 8, "resolution": [512, 512], "spp": 64}})
+    return b
+
+
+# --------------------------------------------------------------------------
+# scene 2: room with punctual lights
+#
+# Room x in [-2, 2], y in [0, 2.8], z in [-1.5, 1.5].  Table (a node
+# hierarchy) centred at (0, 0, -0.4), top surface at y = 0.75.
+
+ROOM = {
+    "half_x": 2.0, "height": 2.8, "half_z": 1.5,
+    "camera_position": (0.0, 1.6, 1.4),
+    "camera_target": (0.0, 0.75, -0.4),
+    "yfov": 1.0,
+    "point_light_position": (-1.0, 2.3, 0.5),
+    "spot_light_position": (0.0, 2.5, -0.4),
+    "table_translation": (0.0, 0.0, -0.4),
+    "table_yaw": 0.35,
+    "table_height": 0.75,
+}
+
+
+def build_room() -> GltfBuilder:
+    R = ROOM
+    b = GltfBuilder()
+    hx, hz, H = R["half_x"], R["half_z"], R["height"]
+    m_floor = b.add_material("floor_wood", (0.45, 0.30, 0.18), roughness=0.8)
+    m_ceiling = b.add_material("ceiling_white", (0.8, 0.8, 0.8))
+    m_back = b.add_material("wall_blue_grey", (0.55, 0.6, 0.7))
+    m_left = b.add_material("wall_yellow", (0.75, 0.7, 0.45))
+    m_right = b.add_material("wall_green", (0.4, 0.55, 0.4))
+    m_front = b.add_material("wall_grey", (0.7, 0.7, 0.7))
+    m_table = b.add_material("table_wood", (0.5, 0.32, 0.18), roughness=0.6)
+    m_ball = b.add_material("red_plastic", (0.7, 0.08, 0.06), roughness=0.4)
+    m_gold = b.add_material("gold", (1.0, 0.78, 0.34), metallic=1.0, roughness=0.25)
+    m_cabinet = b.add_material("cabinet_white", (0.8, 0.8, 0.78), roughness=0.7)
+    m_pyramid = b.add_material("pyramid_blue", (0.1, 0.2, 0.6), roughness=0.5)
+
+    # Closed room, all six faces facing inwards.
+    floor = box_quad_xz(0.0, -hx, hx, -hz, hz, up=True)
+    ceiling = box_quad_xz(H, -hx, hx, -hz, hz, up=False)
+    back = Geometry().add_quad((-hx, 0, -hz), (hx, 0, -hz), (hx, H, -hz), (-hx, H, -hz), (0, 0, 1))
+    front = Geometry().add_quad((hx, 0, hz), (-hx, 0, hz), (-hx, H, hz), (hx, H, hz), (0, 0, -1))
+    left = Geometry().add_quad((-hx, 0, hz), (-hx, 0, -hz), (-hx, H, -hz), (-hx, H, hz), (1, 0, 0))
+    right = Geometry().add_quad((hx, 0, -hz), (hx, 0, hz), (hx, H, hz), (hx, H, -hz), (-1, 0, 0))
+    room = b.add_mesh("room", [(*b.add_geometry(g), m) for g, m in
+                               ((floor, m_floor), (ceiling, m_ceiling), (back, m_back),
+                                (left, m_left), (right, m_right), (front, m_front))])
+
+    cube_attrs, cube_idx = b.add_geometry(unit_cube())
+    table_top_mesh = b.add_mesh("table_top", [(cube_attrs, cube_idx, m_table)])
+    table_leg_mesh = b.add_mesh("table_leg", [(cube_attrs, cube_idx, m_table)])
+    gold_mesh = b.add_mesh("gold_box", [(cube_attrs, cube_idx, m_gold)])
+    ico = icosphere(2)
+    ball_mesh = b.add_mesh("red_ball", [(*b.add_geometry(ico, UNSIGNED_INT), m_ball)])
+    # Cabinet: its own cube with POSITION/NORMAL interleaved (byteStride 24).
+    cabinet_mesh = b.add_mesh("cabinet", [(*b.add_geometry(unit_cube(), interleaved=True),
+                                           m_cabinet)])
+    # Pyramid: non-indexed triangle list.
+    pyramid_mesh = b.add_mesh("pyramid", [(*b.add_geometry(square_pyramid_nonindexed(0.5, 0.6)),
+                                           m_pyramid)])
+
+    th = R["table_height"]
+    top_thick, leg = 0.05, 0.06
+    nodes = []
+    table_children = [b.add_node("table_top", mesh=table_top_mesh,
+                                 translation=(0, th - top_thick / 2, 0), scale=(1.2, top_thick, 0.8))]
+    for i, (sx, sz) in enumerate(((-1, -1), (1, -1), (1, 1), (-1, 1))):
+        table_children.append(b.add_node(
+            "table_leg_%d" % i, mesh=table_leg_mesh,
+            translation=(sx * 0.55, (th - top_thick) / 2, sz * 0.35),
+            scale=(leg, th - top_thick, leg)))
+    ball_r = 0.12
+    ball_min_y = min(f32(p[1]) for p in ico.positions)
+    items = [
+        b.add_node("red_ball", mesh=ball_mesh, translation=(-0.25, 0.001 - ball_r * ball_min_y, 0.1),
+                   scale=(ball_r, ball_r, ball_r)),
+        b.add_node("gold_box", mesh=gold_mesh, translation=(0.3, 0.091, -0.1),
+                   rotation=quat_axis_angle((0, 1, 0), 0.6), scale=(0.18, 0.18, 0.18)),
+    ]
+    table_children.append(b.add_node("table_items", translation=(0, th, 0), children=items))
+    table = b.add_node("table", translation=R["table_translation"],
+                       rotation=quat_axis_angle((0, 1, 0), R["table_yaw"]), children=table_children)
+
+    cam_pos, target = R["camera_position"], R["camera_target"]
+    d = sub(target, cam_pos)
+    pitch = math.atan2(d[1], -d[2])  # rotation about +X turning -Z towards d
+    cam = b.add_camera("room_camera", R["yfov"], 640.0 / 480.0, 0.01, zfar=100.0)
+    point = b.add_light({"color": [1.0, 1.0, 1.0], "intensity": 40.0, "name": "point_light",
+                         "type": "point"})
+    spot = b.add_light({"color": [1.0, 1.0, 1.0], "intensity": 80.0, "name": "spot_light",
+                        "spot": {"innerConeAngle": 0.3, "outerConeAngle": 0.5}, "type": "spot"})
+    s = math.sqrt(0.5)
+    nodes = [
+        b.add_node("room", mesh=room),
+        table,
+        b.add_node("cabinet", mesh=cabinet_mesh, translation=(1.2, 0.6, -1.2),
+                   scale=(0.7, 1.2, 0.5)),
+        b.add_node("pyramid", mesh=pyramid_mesh, translation=(-1.2, 0.0, -0.7),
+                   rotation=quat_axis_angle((0, 1, 0), 0.4)),
+        b.add_node("point_light", light=point, translation=R["point_light_position"]),
+        # local -Z rotated -90 deg about +X -> world -Y (straight down)
+        b.add_node("spot_light", light=spot, translation=R["spot_light_position"],
+                   rotation=[r9(-s), 0.0, 0.0, r9(s)]),
+        b.add_node("room_camera", camera=cam, translation=cam_pos,
+                   rotation=quat_axis_angle((1, 0, 0), pitch)),
+    ]
+    b.add_scene("point_light_room", nodes,
+                extras={"fsdiff": {"max_depth": 6, "resolution": [640, 480], "spp": 64}})
+    return b
+
+
+def generate(out: Path) -> list[Path]:
+    """Write every scene file into `out`; returns the paths written."""
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+
+    def put(name, data: bytes):
+        p = out / name
+        p.write_bytes(data)
+        written.append(p)
+
+    cb = build_cornell()
+    doc, binary = cb.build("cornell_box.bin")
+    put("cornell_box.gltf", gltf_text(doc))
+    put("cornell_box.bin", binary)
+    glb_doc, glb_bin = cb.build(None)
+    assert glb_bin == binary
+    put("cornell_box.glb", glb_bytes(glb_doc, glb_bin))
+
+    room = build_room()
+    doc, binary = room.build("point_light_room.bin")
+    put("point_light_room.gltf", gltf_text(doc))
+    put("point_light_room.bin", binary)
+    return written
+
+
+# --------------------------------------------------------------------------
+# reading and validating (used by --check and tools/make_bad_inputs.py)
+
+class Report:
+    def __init__(self):
+        self.problems: list[str] = []    # "category: message"
+        self.warnings: list[str] = []
+        self.stats: dict[str, int] = {"triangles": 0, "degenerate": 0, "mesh_nodes": 0,
+                                      "non_indexed_primitives": 0}
+
+    def bad(self, category, msg):
+        self.problems.append("%s: %s" % (category, msg))
+
+
+def parse_glb(data: bytes, rep: Report):
+    """Returns (json_doc, bin_chunk or None) or (None, None) after a problem."""
+    if len(data) < 12 or data[:4] != GLB_MAGIC:
+        rep.bad("glb", "no glTF magic in the first 4 bytes")
+        return None, None
+    _, version, total = struct.unpack_from("<4sII", data, 0)
+    if version != 2:
+        rep.bad("glb", "container version %d, expected 2" % version)
+        return None, None
+    if total != len(data):
+        rep.bad("glb", "header says %d bytes, file has %d (truncated or padded)" % (total, len(data)))
+        return None, None
+    pos, chunks = 12, []
+    while pos < total:
+        if pos + 8 > total:
+            rep.bad("glb", "chunk header runs past end of file at byte %d" % pos)
+            return None, None
+        clen, ctype = struct.unpack_from("<II", data, pos)
+        if clen % 4:
+            rep.bad("glb", "chunk at byte %d has length %d, not a multiple of 4" % (pos, clen))
+            return None, None
+        if pos + 8 + clen > total:
+            rep.bad("glb", "chunk at byte %d runs past end of file" % pos)
+            return None, None
+        chunks.append((ctype, data[pos + 8:pos + 8 + clen]))
+        pos += 8 + clen
+    if not chunks or chunks[0][0] != GLB_JSON:
+        rep.bad("glb", "first chunk is not JSON")
+        return None, None
+    if len(chunks) > 1 and chunks[1][0] != GLB_BIN:
+        rep.bad("glb", "second chunk is not BIN")
+        return None, None
+    if sum(1 for t, _ in chunks if t == GLB_BIN) > 1:
+        rep.bad("glb", "more than one BIN chunk")
+        return None, None
+    js = chunks[0][1]
+    if js.rstrip(b" ") != js.rstrip(b" \t\r\n") or b"\0" in js:
+        rep.bad("glb", "JSON chunk not padded with spaces")
+    try:
+        doc = json.loads(js.decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as e:
+        rep.bad("json", "JSON chunk: %s" % e)
+        return None, None
+    return doc, (chunks[1][1] if len(chunks) > 1 else None)
+
+
+def read_gltf(path: Path):
+    """Reads a .gltf or .glb with its buffers.  Returns (doc, buffers, report);
+    doc is None when the file could not be parsed at all; buffers[i] is None
+    when buffer i could not be loaded (the problem is in the report)."""
+    rep = Report()
+    path = Path(path)
+    data = path.read_bytes()
+    glb_bin = None
+    if path.suffix.lower() == ".glb":
+        doc, glb_bin = parse_glb(data, rep)
+        if doc is None:
+            return None, [], rep
+    else:
+        try:
+            doc = json.loads(data.decode("utf-8"))
+        except (UnicodeDecodeError, json.JSONDecodeError) as e:
+            rep.bad("json", "not JSON: %s" % e)
+            return None, [], rep
+    if not isinstance(doc, dict):
+        rep.bad("json", "top level is not an object")
+        return None, [], rep
+    buffers = []
+    for i, buf in enumerate(doc.get("buffers", [])):
+        want = buf.get("byteLength", 0)
+        uri = buf.get("uri")
+        if uri is None:
+            if i != 0 or glb_bin is None:
+                rep.bad("buffer", "buffer %d has no uri and there is no GLB BIN chunk" % i)
+                buffers.append(None)
+                continue
+            raw = glb_bin
+            if not (want <= len(raw) <= want + 3):
+                rep.bad("glb", "BIN chunk is %d bytes for buffer.byteLength %d" % (len(raw), want))
+                buffers.append(None)
+                continue
+        elif uri.startswith("data:"):
+            try:
+                raw = base64.b64decode(uri.split(",", 1)[1], validate=True)
+            except (ValueError, IndexError) as e:
+                rep.bad("buffer", "buffer %d: bad data URI: %s" % (i, e))
+                buffers.append(None)
+                continue
+        else:
+            f = path.parent / uri
+            if not f.is_file():
+                rep.bad("buffer", "buffer %d: file %s does not exist" % (i, uri))
+                buffers.append(None)
+                continue
+            raw = f.read_bytes()
+        if len(raw) < want:
+            rep.bad("buffer", "buffer %d (%s) has %d bytes, byteLength is %d"
+                    % (i, uri or "GLB BIN", len(raw), want))
+            buffers.append(None)
+            continue
+        buffers.append(raw[:want])
+    return doc, buffers, rep
+
+
+def _read_accessor(doc, buffers, ai, rep: Report, what: str):
+    """Returns a list of tuples, or None (problem reported or buffer missing)."""
+    acc = doc["accessors"][ai]
+    comp, type_, count = acc["componentType"], acc["type"], acc["count"]
+    ncomp, csize = TYPE_COUNT[type_], COMPONENT_SIZE[comp]
+    elem = ncomp * csize
+    view = doc["bufferViews"][acc["bufferView"]]
+    bi = view["buffer"]
+    buf_len = doc["buffers"][bi]["byteLength"]
+    voff, vlen = view.get("byteOffset", 0), view["byteLength"]
+    aoff = acc.get("byteOffset", 0)
+    stride = view.get("byteStride", elem)
+    if voff + vlen > buf_len:
+        rep.bad("accessor", "bufferView %d runs past buffer %d" % (acc["bufferView"], bi))
+        return None
+    if (voff + aoff) % csize or stride % csize:
+        rep.bad("accessor", "accessor %d (%s) is not aligned to its component size" % (ai, what))
+        return None
+    if count and aoff + stride * (count - 1) + elem > vlen:
+        rep.bad("accessor", "accessor %d (%s): %d elements of stride %d from offset %d need %d bytes, "
+                "bufferView %d has %d" % (ai, what, count, stride, aoff,
+                                          aoff + stride * (count - 1) + elem, acc["bufferView"], vlen))
+        return None
+    data = buffers[bi] if bi < len(buffers) else None
+    if data is None:
+        return None
+    fmt = "<%d%s" % (ncomp, COMPONENT_FMT[comp])
+    base = voff + aoff
+    return [struct.unpack_from(fmt, data, base + k * stride) for k in range(count)]
+
+
+def _world_matrices(doc, roots):
+    """node index -> 4x4 world matrix (row-major nested lists)."""
+    def trs(n):
+        if "matrix" in n:
+            m = n["matrix"]  # column-major
+            return [[m[c * 4 + r] for c in range(4)] for r in range(4)]
+        t = n.get("translation", [0, 0, 0])
+        x, y, z, w = n.get("rotation", [0, 0, 0, 1])
+        s = n.get("scale", [1, 1, 1])
+        rot = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+               [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+               [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+        return [[rot[r][0] * s[0], rot[r][1] * s[1], rot[r][2] * s[2], t[r]] for r in range(3)] + \
+               [[0, 0, 0, 1]]
+
+    def mul(a, b):
+        return [[sum(a[r][k] * b[k][c] for k in range(4)) for c in range(4)] for r in range(4)]
+
+    out = {}
+    ident = [[1 if r == c else 0 for c in range(4)] for r in range(4)]
+    stack = [(r, ident) for r in reversed(roots)]
+    while stack:
+        ni, parent = stack.pop()
+        if ni in out:
+            continue
+        node = doc["nodes"][ni]
+        m = mul(parent, trs(node))
+        out[ni] = m
+        for c in reversed(node.get("children", [])):
+            stack.append((c, m))
+    return out
+
+
+def xform_point(m, p):
+    return tuple(m[r][0] * p[0] + m[r][1] * p[1] + m[r][2] * p[2] + m[r][3] for r in range(3))
+
+
+def xform_dir(m, d):
+    return tuple(m[r][0] * d[0] + m[r][1] * d[1] + m[r][2] * d[2] for r in range(3))
+
+
+def _collect_extensions(obj, found: set):
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            if k == "extensions" and isinstance(v, dict):
+                found.update(v)
+            _collect_extensions(v, found)
+    elif isinstance(obj, list):
+        for v in obj:
+            _collect_extensions(v, found)
+
+
+def _check_scene_extras(extras, rep: Report, where: str):
+    if not isinstance(extras, dict) or "fsdiff" not in extras:
+        return
+    fs = extras["fsdiff"]
+    if not isinstance(fs, dict):
+        rep.bad("extras", "%s.extras.fsdiff is not an object" % where)
+        return
+    for k in sorted(fs):
+        v = fs[k]
+        if k not in SCENE_EXTRAS_KEYS:
+            rep.bad("extras", "%s.extras.fsdiff: unknown key %r" % (where, k))
+        elif k in ("spp", "max_depth"):
+            if not isinstance(v, int) or isinstance(v, bool):
+                rep.bad("extras", "%s.extras.fsdiff.%s must be an integer, got %r" % (where, k, v))
+            elif v < 1:
+                rep.bad("extras", "%s.extras.fsdiff.%s must be >= 1, got %d" % (where, k, v))
+        elif k == "resolution":
+            if not (isinstance(v, list) and len(v) == 2 and
+                    all(isinstance(x, int) and not isinstance(x, bool) and x >= 1 for x in v)):
+                rep.bad("extras", "%s.extras.fsdiff.resolution must be [width, height] >= 1" % where)
+
+
+def validate(doc, buffers, rep: Report) -> Report:
+    """Checks the parts of glTF 2.0 that fsdiff relies on.  Degenerate
+    triangles are warnings; everything else wrong is a problem."""
+    if doc.get("asset", {}).get("version") != "2.0":
+        rep.bad("asset", "asset.version is not \"2.0\"")
+    used = set(doc.get("extensionsUsed", []))
+    required = doc.get("extensionsRequired", [])
+    for e in required:
+        if e not in used:
+            rep.bad("extension", "%s is required but not in extensionsUsed" % e)
+        if e not in SUPPORTED_EXTENSIONS:
+            rep.bad("extension", "required extension %s is not supported" % e)
+    found: set = set()
+    _collect_extensions(doc, found)
+    for e in sorted(found - used):
+        rep.bad("extension", "%s used but not declared in extensionsUsed" % e)
+
+    for bi, view in enumerate(doc.get("bufferViews", [])):
+        b = doc["buffers"][view["buffer"]]
+        if view.get("byteOffset", 0) + view["byteLength"] > b["byteLength"]:
+            rep.bad("bufferView", "bufferView %d runs past buffer %d" % (bi, view["buffer"]))
+        st = view.get("byteStride")
+        if st is not None and not (4 <= st <= 252 and st % 4 == 0):
+            rep.bad("bufferView", "bufferView %d byteStride %d invalid" % (bi, st))
+
+    for mi, mat in enumerate(doc.get("materials", [])):
+        ex = mat.get("extras")
+        if isinstance(ex, dict) and "fsdiff" in ex:
+            fs = ex["fsdiff"]
+            keys = sorted(fs) if isinstance(fs, dict) else ["<not an object>"]
+            for k in keys:
+                rep.bad("extras", "materials[%d] (%s).extras.fsdiff: unknown key %r"
+                        % (mi, mat.get("name", ""), k))
+        ext = mat.get("extensions", {})
+        t = ext.get("KHR_materials_transmission", {}).get("transmissionFactor")
+        if t is not None and not 0 <= t <= 1:
+            rep.bad("material", "materials[%d] transmissionFactor out of [0,1]" % mi)
+        ior = ext.get("KHR_materials_ior", {}).get("ior")
+        if ior is not None and not (ior == 0 or ior >= 1):
+            rep.bad("material", "materials[%d] ior < 1" % mi)
+
+    for li, light in enumerate(doc.get("extensions", {}).get("KHR_lights_punctual", {}).get("lights", [])):
+        if light.get("type") == "spot":
+            sp = light.get("spot", {})
+            inner, outer = sp.get("innerConeAngle", 0.0), sp.get("outerConeAngle", math.pi / 4)
+            if not (0 <= inner < outer <= math.pi / 2):
+                rep.bad("light", "light %d: need 0 <= inner < outer <= pi/2" % li)
+
+    for ni, node in enumerate(doc.get("nodes", [])):
+        q = node.get("rotation")
+        if q is not None and abs(sum(v * v for v in q) - 1.0) > 1e-6:
+            rep.bad("node", "node %d rotation is not a unit quaternion" % ni)
+
+    scenes = doc.get("scenes", [])
+    si = doc.get("scene", 0)
+    if not scenes or si >= len(scenes):
+        rep.bad("scene", "no scene %d" % si)
+        return rep
+    for k, sc in enumerate(scenes):
+        _check_scene_extras(sc.get("extras"), rep, "scenes[%d]" % k)
+    roots = scenes[si].get("nodes", [])
+    world = _world_matrices(doc, roots)
+    mesh_nodes = [ni for ni in world if "mesh" in doc["nodes"][ni]]
+    rep.stats["mesh_nodes"] = len(mesh_nodes)
+    if not mesh_nodes:
+        rep.bad("scene", "scene %d (%s) has no mesh nodes: nothing to render"
+                % (si, scenes[si].get("name", "")))
+
+    for mi, mesh in enumerate(doc.get("meshes", [])):
+        for pi, prim in enumerate(mesh["primitives"]):
+            where = "meshes[%d] (%s) primitive %d" % (mi, mesh.get("name", ""), pi)
+            mode = prim.get("mode", MODE_TRIANGLES)
+            if mode != MODE_TRIANGLES:
+                rep.bad("mode", "%s has mode %d (%s); only TRIANGLES (4) is supported"
+                        % (where, mode, MODE_NAMES.get(mode, "?")))
+                continue
+            attrs = prim["attributes"]
+            pa = doc["accessors"][attrs["POSITION"]]
+            if pa["componentType"] != FLOAT or pa["type"] != "VEC3":
+                rep.bad("accessor", "%s POSITION is not FLOAT VEC3" % where)
+                continue
+            counts = {doc["accessors"][a]["count"] for a in attrs.values()}
+            if len(counts) != 1:
+                rep.bad("accessor", "%s attributes have different counts" % where)
+            pos = _read_accessor(doc, buffers, attrs["POSITION"], rep, where + " POSITION")
+            nrm = None
+            if "NORMAL" in attrs:
+                nrm = _read_accessor(doc, buffers, attrs["NORMAL"], rep, where + " NORMAL")
+            idx = None
+            if "indices" in prim:
+                ia = doc["accessors"][prim["indices"]]
+                if ia["componentType"] not in (UNSIGNED_BYTE, UNSIGNED_SHORT, UNSIGNED_INT) \
+                        or ia["type"] != "SCALAR":
+                    rep.bad("accessor", "%s indices are not unsigned SCALAR" % where)
+                    continue
+                idx = _read_accessor(doc, buffers, prim["indices"], rep, where + " indices")
+                if idx is None:
+                    continue
+                idx = [i[0] for i in idx]
+            else:
+                rep.stats["non_indexed_primitives"] += 1
+            if pos is None:
+                continue
+            bad_pos = [(k, c) for k, p in enumerate(pos) for c in range(3) if not math.isfinite(p[c])]
+            if bad_pos:
+                k, c = bad_pos[0]
+                rep.bad("position", "%s POSITION accessor %d: vertex %d component %d is %r (%d non-finite)"
+                        % (where, attrs["POSITION"], k, c, pos[k][c], len(bad_pos)))
+            else:
+                lo = [min(p[c] for p in pos) for c in range(3)]
+                hi = [max(p[c] for p in pos) for c in range(3)]
+                if pa.get("min") != lo or pa.get("max") != hi:
+                    rep.bad("accessor", "%s POSITION min/max %r/%r do not match data %r/%r"
+                            % (where, pa.get("min"), pa.get("max"), lo, hi))
+            if nrm is not None:
+                for k, n in enumerate(nrm):
+                    if not math.isfinite(sum(n)) or abs(length(n) - 1.0) > 1e-3:
+                        rep.bad("accessor", "%s NORMAL %d is not unit length" % (where, k))
+                        break
+            if idx is None:
+                if len(pos) % 3:
+                    rep.bad("accessor", "%s: %d vertices is not a multiple of 3" % (where, len(pos)))
+                    continue
+                idx = list(range(len(pos)))
+            elif len(idx) % 3:
+                rep.bad("accessor", "%s: %d indices is not a multiple of 3" % (where, len(idx)))
+                continue
+            oob = [i for i in idx if i >= len(pos)]
+            if oob:
+                rep.bad("index", "%s: index %d >= vertex count %d" % (where, oob[0], len(pos)))
+                continue
+            for t in range(0, len(idx), 3):
+                a, b_, c = (pos[idx[t]], pos[idx[t + 1]], pos[idx[t + 2]])
+                if not all(math.isfinite(v) for p in (a, b_, c) for v in p):
+                    continue
+                fn = cross(sub(b_, a), sub(c, a))
+                scale = max(dot(sub(b_, a), sub(b_, a)), dot(sub(c, a), sub(c, a)), 1e-30)
+                if length(fn) <= 1e-10 * scale:
+                    rep.stats["degenerate"] += 1
+                    rep.warnings.append("%s: triangle %d (%d,%d,%d) has zero area"
+                                        % (where, t // 3, idx[t], idx[t + 1], idx[t + 2]))
+                    continue
+                rep.stats["triangles"] += 1
+                if nrm is not None:
+                    for v in (idx[t], idx[t + 1], idx[t + 2]):
+                        if dot(fn, nrm[v]) <= 0:
+                            rep.bad("winding", "%s triangle %d: winding disagrees with NORMAL"
+                                    % (where, t // 3))
+                            break
+    return rep
+
+
+def check_file(path: Path) -> Report:
+    doc, buffers, rep = read_gltf(path)
+    if doc is not None:
+        try:
+            validate(doc, buffers, rep)
+        except (KeyError, IndexError, TypeError) as e:
+            rep.bad("structure", "malformed glTF structure: %r" % (e,))
+    return rep
+
+
+def placements(path: Path) -> list[str]:
+    """World-space camera and light placements, one line each."""
+    doc, buffers, _ = read_gltf(path)
+    roots = doc["scenes"][doc.get("scene", 0)].get("nodes", [])
+    world = _world_matrices(doc, roots)
+    lights = doc.get("extensions", {}).get("KHR_lights_punctual", {}).get("lights", [])
+    lines = []
+    for ni in sorted(world):
+        node, m = doc["nodes"][ni], world[ni]
+        p = xform_point(m, (0, 0, 0))
+        fwd = normalize(xform_dir(m, (0, 0, -1)))
+        up = normalize(xform_dir(m, (0, 1, 0)))
+        fmt = lambda v: "(%s)" % ", ".join("%.4f" % (round(x, 4) + 0.0) for x in v)
+        if "camera" in node:
+            cam = doc["cameras"][node["camera"]]
+            lines.append("camera %r at %s looking %s up %s %s" % (node["name"], fmt(p), fmt(fwd),
+                                                                  fmt(up), json.dumps(cam["perspective"],
+                                                                                      sort_keys=True)))
+        li = node.get("extensions", {}).get("KHR_lights_punctual", {}).get("light")
+        if li is not None:
+            L = lights[li]
+            extra = " direction %s" % fmt(fwd) if L["type"] != "point" else ""
+            lines.append("%s light %r at %s%s %s" % (L["type"], L.get("name", ""), fmt(p), extra,
+                                                     json.dumps({k: v for k, v in L.items()
+                                                                 if k not in ("name", "type")},
+                                                                sort_keys=True)))
+        mesh = node.get("mesh")
+        if mesh is not None:
+            for prim in doc["meshes"][mesh]["primitives"]:
+                mat = doc["materials"][prim["material"]]
+                if "emissiveFactor" in mat:
+                    acc = doc["accessors"][prim["attributes"]["POSITION"]]
+                    lo, hi = xform_point(m, acc["min"]), xform_point(m, acc["max"])
+                    strength = mat.get("extensions", {}).get("KHR_materials_emissive_strength",
+                                                              {}).get("emissiveStrength", 1.0)
+                    L = [strength * e for e in mat["emissiveFactor"]]
+                    lines.append("emitter %r spans %s..%s radiance %s W m^-2 sr^-1"
+                                 % (node["name"], fmt(lo), fmt(hi), fmt(L)))
+    return lines
+
+
+def glb_matches_gltf(glb: Path, gltf: Path) -> list[str]:
+    """The GLB's JSON equals the .gltf's JSON minus buffers[0].uri, and its
+    BIN chunk holds the .bin bytes."""
+    errs = []
+    rep = Report()
+    gdoc, gbin = parse_glb(glb.read_bytes(), rep)
+    errs += rep.problems
+    if gdoc is None:
+        return errs
+    tdoc = json.loads(gltf.read_text())
+    bin_file = (gltf.parent / tdoc["buffers"][0].pop("uri")).read_bytes()
+    if gdoc != tdoc:
+        errs.append("%s JSON differs from %s" % (glb.name, gltf.name))
+    if gbin is None or gbin[:len(bin_file)] != bin_file or any(gbin[len(bin_file):]):
+        errs.append("%s BIN chunk differs from the .bin of %s" % (glb.name, gltf.name))
+    return errs
+
+
+def run_check(ref: Path) -> int:
+    failures = []
+    with tempfile.TemporaryDirectory() as tmp:
+        fresh = generate(Path(tmp))
+        names = sorted(p.name for p in fresh)
+        again = generate(Path(tmp) / "again")
+        for p in again:
+            if p.read_bytes() != (Path(tmp) / p.name).read_bytes():
+                failures.append("%s: two runs gave different bytes" % p.name)
+        for name in names:
+            committed = ref / name
+            if not committed.is_file():
+                failures.append("%s: missing in %s" % (name, ref))
+            elif committed.read_bytes() != (Path(tmp) / name).read_bytes():
+                failures.append("%s: differs from a fresh generation" % name)
+    for name in names:
+        p = ref / name
+        if p.suffix in (".gltf", ".glb") and p.is_file():
+            rep = check_file(p)
+            failures += ["%s: %s" % (name, e) for e in rep.problems]
+            failures += ["%s: warning: %s" % (name, w) for w in rep.warnings]
+            print("%-24s ok=%s triangles=%d mesh_nodes=%d non_indexed=%d"
+                  % (name, not rep.problems, rep.stats["triangles"], rep.stats["mesh_nodes"],
+                     rep.stats["non_indexed_primitives"]))
+    if (ref / "cornell_box.glb").is_file() and (ref / "cornell_box.gltf").is_file():
+        failures += glb_matches_gltf(ref / "cornell_box.glb", ref / "cornell_box.gltf")
+    room = ref / "point_light_room.gltf"
+    if room.is_file():
+        rep = check_file(room)
+        if rep.stats["non_indexed_primitives"] < 1:
+            failures.append("point_light_room.gltf: no non-indexed primitive")
+    for f in failures:
+        print("FAIL", f)
+    print("check: %s" % ("FAILED" if failures else "all files match and validate"))
+    return 1 if failures else 0
+
+
+def main(argv=None) -> int:
+    repo = Path(__file__).resolve().parent.parent
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--out", type=Path, default=repo / "scenes", help="output directory (default scenes/)")
+    ap.add_argument("--check", action="store_true",
+                    help="regenerate into a temp dir, compare with --out byte for byte, validate")
+    ap.add_argument("--summary", action="store_true", help="print camera/light placements of --out")
+    args = ap.parse_args(argv)
+    if args.check:
+        return run_check(args.out)
+    if args.summary:
+        for name in ("cornell_box.gltf", "point_light_room.gltf"):
+            print(name)
+            for line in placements(args.out / name):
+                print("  " + line)
+        return 0
+    for p in generate(args.out):
+        print("wrote %s (%d bytes)" % (p, p.stat().st_size))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
