@@ -5,12 +5,15 @@
 // summed in sample order by one thread, so the image is bit-identical for
 // any thread count.
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "fsdiff/error.h"
@@ -105,7 +108,13 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
 
     const auto t0 = std::chrono::steady_clock::now();
     // An arena of `threads` slots (the calling thread included) bounds this
-    // render's parallelism without touching TBB's process-wide settings.
+    // render's parallelism. TBB caps its pool at the core count; more threads
+    // than cores (oversubscription) were asked for explicitly, so lift the
+    // cap for the duration of this render.
+    std::optional<tbb::global_control> oversubscribe;
+    if (threads > tbb::info::default_concurrency())
+        oversubscribe.emplace(tbb::global_control::max_allowed_parallelism,
+                              static_cast<std::size_t>(threads));
     tbb::task_arena arena(threads);
     arena.execute([&] {
         tbb::parallel_for(
