@@ -54,11 +54,20 @@ fsdiff_set_warnings(fsdiff_objects)
 
 add_library(fsdiff_core STATIC $<TARGET_OBJECTS:fsdiff_objects>)
 target_link_libraries(fsdiff_core PUBLIC fsdiff_objects)
+# The shared library is what other programs link (find_package(fsdiff) ->
+# fsdiff::fsdiff). Its public headers use no third-party types, so its
+# dependencies stay private.
 add_library(fsdiff_shared SHARED $<TARGET_OBJECTS:fsdiff_objects>)
-target_link_libraries(fsdiff_shared PUBLIC embree TBB::tbb fsdiff_oiio fsdiff_tinygltf)
+target_link_libraries(fsdiff_shared PRIVATE embree TBB::tbb fsdiff_oiio fsdiff_tinygltf Threads::Threads)
+target_include_directories(fsdiff_shared PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                $<INSTALL_INTERFACE:include>)
+target_compile_features(fsdiff_shared PUBLIC cxx_std_17)
 set_target_properties(fsdiff_shared PROPERTIES OUTPUT_NAME fsdiff VERSION ${PROJECT_VERSION}
-                                               SOVERSION ${PROJECT_VERSION_MAJOR})
+                                               SOVERSION ${PROJECT_VERSION_MAJOR}
+                                               EXPORT_NAME fsdiff)
 set_target_properties(fsdiff_core PROPERTIES OUTPUT_NAME fsdiff)
+
+include(Package)
 
 # ---------------------------------------------------------------- the CLI
 add_executable(fsdiff
@@ -69,6 +78,7 @@ add_executable(fsdiff
 )
 target_link_libraries(fsdiff PRIVATE fsdiff_core CLI11::CLI11)
 fsdiff_set_warnings(fsdiff)
+install(TARGETS fsdiff RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # ---------------------------------------------------------------- tests
 if(FSDIFF_BUILD_TESTS)
@@ -106,6 +116,14 @@ if(FSDIFF_BUILD_TESTS)
   # so `ctest -L unit` gives a quick run and CI runs both.
   catch_discover_tests(fsdiff_tests TEST_SPEC "~[stat]" PROPERTIES LABELS unit)
   catch_discover_tests(fsdiff_tests TEST_SPEC "[stat]" PROPERTIES LABELS stat)
+
+  # A program outside this tree finds the installed library with
+  # find_package(fsdiff) and renders with it (examples/minimal).
+  add_test(NAME package.find_package_and_link
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+                   -DBUILD_DIR=${CMAKE_CURRENT_BINARY_DIR} -DGENERATOR=${CMAKE_GENERATOR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/TestPackage.cmake)
+  set_tests_properties(package.find_package_and_link PROPERTIES LABELS unit)
 endif()
 
 # ---------------------------------------------------------------- benchmarks
