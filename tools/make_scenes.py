@@ -605,9 +605,9 @@ def build_room() -> GltfBuilder:
     d = sub(target, cam_pos)
     pitch = math.atan2(d[1], -d[2])  # rotation about +X turning -Z towards d
     cam = b.add_camera("room_camera", R["yfov"], 640.0 / 480.0, 0.01, zfar=100.0)
-    point = b.add_light({"color": [1.0, 1.0, 1.0], "intensity": 40.0, "name": "point_light",
+    point = b.add_light({"color": [1.0, 1.0, 1.0], "intensity": 2.5, "name": "point_light",
                          "type": "point"})
-    spot = b.add_light({"color": [1.0, 1.0, 1.0], "intensity": 80.0, "name": "spot_light",
+    spot = b.add_light({"color": [1.0, 1.0, 1.0], "intensity": 5.0, "name": "spot_light",
                         "spot": {"innerConeAngle": 0.3, "outerConeAngle": 0.5}, "type": "spot"})
     s = math.sqrt(0.5)
     nodes = [

@@ -57,8 +57,8 @@ TEST_CASE("gltf: node hierarchy, lights and non-indexed meshes", "[gltf]") {
         const LightSample aside = l->sample(vec3(2.0f, 2.4f, -0.4f), vec2(0.5f));
         if (below.delta && below.pdf > 0 && aside.pdf == 0 && below.target.y == Approx(2.5f)) {
             found_spot = true;
-            // 80 W/sr on the axis at 1.75 m: E = I / r^2.
-            CHECK(below.li.x == Approx(80.0f / (1.75f * 1.75f)).epsilon(1e-4));
+            // 5 W/sr on the axis at 1.75 m: E = I / r^2.
+            CHECK(below.li.x == Approx(5.0f / (1.75f * 1.75f)).epsilon(1e-4));
         }
     }
     CHECK(found_spot);
