@@ -114,8 +114,12 @@ if(FSDIFF_BUILD_TESTS)
   fsdiff_set_warnings(fsdiff_tests)
   # Fast tests carry the label "unit"; statistical ones (tag [stat]) "stat",
   # so `ctest -L unit` gives a quick run and CI runs both.
-  catch_discover_tests(fsdiff_tests TEST_SPEC "~[stat]" PROPERTIES LABELS unit)
-  catch_discover_tests(fsdiff_tests TEST_SPEC "[stat]" PROPERTIES LABELS stat)
+  # "-w NoTests": a registered test whose name matches no test case fails
+  # instead of passing silently. (Test names must not contain ';' or
+  # brackets: CMake's list parsing would merge or split them. Catch 2.13
+  # accepts only one -w option.)
+  catch_discover_tests(fsdiff_tests TEST_SPEC "~[stat]" EXTRA_ARGS -w NoTests PROPERTIES LABELS unit)
+  catch_discover_tests(fsdiff_tests TEST_SPEC "[stat]" EXTRA_ARGS -w NoTests PROPERTIES LABELS stat)
 
   # A program outside this tree finds the installed library with
   # find_package(fsdiff) and renders with it (examples/minimal).

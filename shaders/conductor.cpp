@@ -26,33 +26,41 @@ namespace {
 constexpr float kMirrorAlpha = 1e-4f;
 
 class Conductor final : public Bsdf {
-public:
+  public:
     Conductor(const Spectrum& f0, float alpha) : f0_(f0), alpha_(alpha) {}
 
     Spectrum eval(const vec3& wo, const vec3& wi) const override {
-        if (is_delta()) return Spectrum(0.0f);
+        if (is_delta())
+            return Spectrum(0.0f);
         vec3 o = wo, i = wi;
-        if (!to_upper(o, i)) return Spectrum(0.0f);
+        if (!to_upper(o, i))
+            return Spectrum(0.0f);
         vec3 h;
-        if (!half_vector(o, i, h)) return Spectrum(0.0f);
+        if (!half_vector(o, i, h))
+            return Spectrum(0.0f);
         const float so = stretched_length(o), si = stretched_length(i);
         // f cos_i = F D G2 / (4 o.z), with G2 = 2 o.z i.z / (o.z s_i + i.z s_o).
         const float denom = 2.0f * (o.z * si + i.z * so);
-        if (!(denom > 0.0f)) return Spectrum(0.0f);
+        if (!(denom > 0.0f))
+            return Spectrum(0.0f);
         return fresnel(glm::dot(o, h)) * (ggx_d(h) * i.z / denom);
     }
 
     float pdf(const vec3& wo, const vec3& wi) const override {
-        if (is_delta()) return 0.0f;
+        if (is_delta())
+            return 0.0f;
         vec3 o = wo, i = wi;
-        if (!to_upper(o, i)) return 0.0f;
+        if (!to_upper(o, i))
+            return 0.0f;
         vec3 h;
-        if (!half_vector(o, i, h)) return 0.0f;
+        if (!half_vector(o, i, h))
+            return 0.0f;
         return reflected_vndf_pdf(o, h);
     }
 
     std::optional<BsdfSample> sample(const vec3& wo, vec2 u, float /*uc*/) const override {
-        if (wo.z == 0.0f) return std::nullopt;
+        if (wo.z == 0.0f)
+            return std::nullopt;
         const bool flip = wo.z < 0.0f;
         const vec3 o(wo.x, wo.y, std::abs(wo.z));
         if (is_delta()) {
@@ -62,24 +70,29 @@ public:
         const vec3 m = sample_visible_normal(o, u);
         const float om = glm::dot(o, m);
         vec3 i = 2.0f * om * m - o;
-        // Visible normals can reflect wo below the horizon (that is the
-        // masking); such samples are lost, so pdf integrates to < 1.
-        if (!(i.z > 0.0f) || !(om > 0.0f)) return std::nullopt;
+        // A visible normal can reflect wo below the horizon: that light would
+        // scatter again among the microfacets, which single-scattering GGX
+        // drops. Such samples are lost, so pdf() integrates to < 1.
+        if (!(i.z > 0.0f) || !(om > 0.0f))
+            return std::nullopt;
         const float so = stretched_length(o), si = stretched_length(i);
         // weight = eval / pdf = F G2 / G1(wo) = F i.z (o.z + s_o) / (o.z s_i + i.z s_o).
         const float denom = o.z * si + i.z * so;
-        if (!(denom > 0.0f)) return std::nullopt;
+        if (!(denom > 0.0f))
+            return std::nullopt;
         const Spectrum weight = fresnel(om) * (i.z * (o.z + so) / denom);
         const float density = reflected_vndf_pdf(o, m);
-        if (!(density > 0.0f)) return std::nullopt;
-        if (flip) i.z = -i.z;
+        if (!(density > 0.0f))
+            return std::nullopt;
+        if (flip)
+            i.z = -i.z;
         return BsdfSample{i, weight, density, false};
     }
 
     bool is_delta() const override { return alpha_ <= kMirrorAlpha; }
     std::string name() const override { return "conductor"; }
 
-private:
+  private:
     // Mirrors (o, i) so that o is in the upper hemisphere; false when there is
     // no reflection: o in the tangent plane or i not on o's side.
     static bool to_upper(vec3& o, vec3& i) {
@@ -95,7 +108,8 @@ private:
     static bool half_vector(const vec3& o, const vec3& i, vec3& h) {
         h = o + i;
         const float len2 = glm::dot(h, h);
-        if (!(len2 > 1e-30f)) return false;
+        if (!(len2 > 1e-30f))
+            return false;
         h /= std::sqrt(len2);
         return true;
     }

@@ -40,7 +40,7 @@ float fresnel_dielectric(float cos_i, float eta_rel, float& cos_t) {
 }
 
 class Dielectric final : public Bsdf {
-public:
+  public:
     Dielectric(float eta, const Spectrum& tint) : eta_(eta), tint_(tint) {}
 
     Spectrum eval(const vec3&, const vec3&) const override { return Spectrum(0.0f); }
@@ -65,7 +65,7 @@ public:
     bool is_delta() const override { return true; }
     std::string name() const override { return "dielectric"; }
 
-private:
+  private:
     float eta_;
     Spectrum tint_;
 };

@@ -11,7 +11,7 @@ namespace fsdiff {
 namespace {
 
 class Lambert final : public Bsdf {
-public:
+  public:
     explicit Lambert(const Spectrum& albedo) : albedo_(albedo) {}
 
     Spectrum eval(const vec3& wo, const vec3& wi) const override {
@@ -24,13 +24,16 @@ public:
 
     std::optional<BsdfSample> sample(const vec3& wo, vec2 u, float /*uc*/) const override {
         // wo exactly in the tangent plane has no side; eval and pdf are 0 there too.
-        if (wo.z == 0.0f) return std::nullopt;
+        if (wo.z == 0.0f)
+            return std::nullopt;
         vec3 wi = square_to_cosine_hemisphere(u);
         // In float the disk point can round onto the unit circle, giving wi.z == 0:
         // pdf() is 0 there, so returning it would break weight == eval / pdf.
-        if (!(wi.z > 0.0f)) return std::nullopt;
+        if (!(wi.z > 0.0f))
+            return std::nullopt;
         const float density = wi.z * kInvPi;
-        if (wo.z < 0.0f) wi.z = -wi.z;
+        if (wo.z < 0.0f)
+            wi.z = -wi.z;
         // eval / pdf = (albedo cos / pi) / (cos / pi), exactly.
         return BsdfSample{wi, albedo_, density, false};
     }
@@ -38,12 +41,14 @@ public:
     bool is_delta() const override { return false; }
     std::string name() const override { return "lambert"; }
 
-private:
+  private:
     // |cos theta_i| if wi lies strictly on the side of wo, else 0: an opaque
     // surface scatters nothing into the other side.
     static float same_side_cos(const vec3& wo, const vec3& wi) {
-        if (wo.z > 0.0f && wi.z > 0.0f) return wi.z;
-        if (wo.z < 0.0f && wi.z < 0.0f) return -wi.z;
+        if (wo.z > 0.0f && wi.z > 0.0f)
+            return wi.z;
+        if (wo.z < 0.0f && wi.z < 0.0f)
+            return -wi.z;
         return 0.0f;
     }
 

@@ -22,7 +22,7 @@ namespace {
 constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
 
 class Mix final : public Bsdf {
-public:
+  public:
     Mix(std::unique_ptr<Bsdf> a, std::unique_ptr<Bsdf> b, float weight_b)
         : a_(std::move(a)), b_(std::move(b)), w_(weight_b) {}
 
@@ -42,13 +42,15 @@ public:
         const float uc_rest =
             std::min(pick_b ? uc / w_ : (uc - w_) / (1.0f - w_), kOneMinusEpsilon);
         std::optional<BsdfSample> s = (pick_b ? b_ : a_)->sample(wo, u, uc_rest);
-        if (!s) return std::nullopt;
+        if (!s)
+            return std::nullopt;
         if (s->delta) {
             s->pdf *= p_pick;
             return s;
         }
         const float density = pdf(wo, s->wi);
-        if (!(density > 0.0f)) return std::nullopt;
+        if (!(density > 0.0f))
+            return std::nullopt;
         s->weight = eval(wo, s->wi) / density;
         s->pdf = density;
         return s;
@@ -57,7 +59,7 @@ public:
     bool is_delta() const override { return a_->is_delta() && b_->is_delta(); }
     std::string name() const override { return "mix"; }
 
-private:
+  private:
     std::unique_ptr<Bsdf> a_, b_;
     float w_;
 };
@@ -65,7 +67,8 @@ private:
 }  // namespace
 
 std::unique_ptr<Bsdf> make_mix(std::unique_ptr<Bsdf> a, std::unique_ptr<Bsdf> b, float weight_b) {
-    if (!a || !b) throw Error(Error::Kind::Usage, "mix: both components are required");
+    if (!a || !b)
+        throw Error(Error::Kind::Usage, "mix: both components are required");
     // The endpoints are harmless (that branch is never taken), so accept [0, 1].
     if (!(weight_b >= 0.0f && weight_b <= 1.0f)) {
         throw Error(Error::Kind::Input,

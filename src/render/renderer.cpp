@@ -55,6 +55,53 @@ void check_range(const char* what, int value, int lo, int hi) {
                                             "], got " + std::to_string(value));
 }
 
+struct TileCounters {
+    RayCounters rays;
+    std::uint64_t invalid = 0, samples = 0;
+};
+
+// Renders one tile into the image; each pixel is written by exactly one call.
+struct TileRenderer {
+    const detail::SceneData& scene;
+    const Camera& camera;
+    const IntegratorSettings& integrator;
+    std::uint64_t seed;
+    int spp, width, height;
+    Image& image;
+
+    /// Returns false, leaving the tile unfinished, when stop() turns true
+    /// (checked before every pixel, so Ctrl-C is seen within one pixel's samples).
+    template <typename Stop>
+    bool render(int x0, int y0, TileCounters& counters, const Stop& stop) const {
+        const int x1 = std::min(x0 + kTileSize, width), y1 = std::min(y0 + kTileSize, height);
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) {
+                if (stop())
+                    return false;
+                const auto pixel =
+                    static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(width) + x;
+                dvec3 sum(0.0);
+                for (int s = 0; s < spp; ++s) {
+                    Rng rng = Rng::for_sample(seed, pixel, static_cast<std::uint64_t>(s));
+                    const vec2 raster(static_cast<float>(x) + rng.uniform(),
+                                      static_cast<float>(y) + rng.uniform());
+                    const CameraRay ray = camera.generate(raster);
+                    const Spectrum l =
+                        trace_path(scene, integrator, ray.o, ray.d, rng, counters.rays);
+                    if (is_finite(l))
+                        sum += dvec3(l);
+                    else
+                        ++counters.invalid;
+                }
+                const dvec3 mean = sum / static_cast<double>(spp);
+                for (int c = 0; c < 3; ++c)
+                    image.pixels[pixel * 3 + c] = static_cast<float>(mean[c]);
+                counters.samples += static_cast<std::uint64_t>(spp);
+            }
+        return true;
+    }
+};
+
 }  // namespace
 
 Image render(const Scene& scene_handle, const RenderSettings& settings, RenderStats* stats_out,
@@ -116,51 +163,29 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
         oversubscribe.emplace(tbb::global_control::max_allowed_parallelism,
                               static_cast<std::size_t>(threads));
     tbb::task_arena arena(threads);
+    const auto stop_requested = [&] {
+        return cancelled.load(std::memory_order_relaxed) ||
+               (control && control->cancel && control->cancel->load(std::memory_order_relaxed));
+    };
+    const TileRenderer tiles{scene, camera, integrator, settings.seed, spp, width, height, image};
     arena.execute([&] {
         tbb::parallel_for(
             tbb::blocked_range<int>(0, tile_count, 1),
             [&](const tbb::blocked_range<int>& range) {
                 for (int tile = range.begin(); tile != range.end(); ++tile) {
-                    if (control && control->cancel && control->cancel->load()) {
+                    TileCounters counters;
+                    if (!tiles.render((tile % tiles_x) * kTileSize, (tile / tiles_x) * kTileSize,
+                                      counters, stop_requested)) {
                         cancelled = true;
                         return;
                     }
-                    RayCounters counters;
-                    std::uint64_t bad = 0;
-                    const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
-                    const int x1 = std::min(x0 + kTileSize, width);
-                    const int y1 = std::min(y0 + kTileSize, height);
-                    for (int y = y0; y < y1; ++y) {
-                        for (int x = x0; x < x1; ++x) {
-                            const auto pixel = static_cast<std::uint64_t>(y) * width + x;
-                            dvec3 sum(0.0);
-                            for (int s = 0; s < spp; ++s) {
-                                Rng rng = Rng::for_sample(settings.seed, pixel,
-                                                          static_cast<std::uint64_t>(s));
-                                const vec2 raster(static_cast<float>(x) + rng.uniform(),
-                                                  static_cast<float>(y) + rng.uniform());
-                                const CameraRay ray = camera.generate(raster);
-                                const Spectrum l =
-                                    trace_path(scene, integrator, ray.o, ray.d, rng, counters);
-                                if (is_finite(l))
-                                    sum += dvec3(l);
-                                else
-                                    ++bad;
-                            }
-                            const dvec3 mean = sum / static_cast<double>(spp);
-                            for (int c = 0; c < 3; ++c)
-                                image.pixels[pixel * 3 + c] = static_cast<float>(mean[c]);
-                        }
-                    }
-                    camera_rays += counters.camera;
-                    bounce_rays += counters.bounce;
-                    shadow_rays += counters.shadow;
-                    invalid += bad;
-                    const std::uint64_t done = samples_done +=
-                        static_cast<std::uint64_t>(x1 - x0) * (y1 - y0) * spp;
+                    camera_rays += counters.rays.camera;
+                    bounce_rays += counters.rays.bounce;
+                    shadow_rays += counters.rays.shadow;
+                    invalid += counters.invalid;
                     if (control && control->progress) {
                         std::lock_guard<std::mutex> lock(progress_mutex);
-                        control->progress(done, samples_total);
+                        control->progress(samples_done += counters.samples, samples_total);
                     }
                 }
             },

@@ -21,14 +21,19 @@ namespace {
 
 constexpr double kPiD = 3.14159265358979323846;
 
-vec2 next2(Rng& rng) { return vec2(rng.uniform(), rng.uniform()); }
+vec2 next2(Rng& rng) {
+    return vec2(rng.uniform(), rng.uniform());
+}
 
-double cosine_pdf(const vec3& w) { return w.z > 0.0f ? static_cast<double>(w.z) / kPiD : 0.0; }
+double cosine_pdf(const vec3& w) {
+    return w.z > 0.0f ? static_cast<double>(w.z) / kPiD : 0.0;
+}
 
 std::optional<vec3> cosine_sampler(Rng& rng) {
     const vec3 w = square_to_cosine_hemisphere(next2(rng));
     // Points rounded onto the disk's rim have pdf 0: reject them like a shader must.
-    if (!(w.z > 0.0f)) return std::nullopt;
+    if (!(w.z > 0.0f))
+        return std::nullopt;
     return w;
 }
 
@@ -43,10 +48,12 @@ std::pair<int, int> binomial_band(int n, double p, double tail) {
     }
     int lo = 0;
     double below = 0.0;
-    while (below + pmf[static_cast<size_t>(lo)] <= tail) below += pmf[static_cast<size_t>(lo++)];
+    while (below + pmf[static_cast<size_t>(lo)] <= tail)
+        below += pmf[static_cast<size_t>(lo++)];
     int hi = n;
     double above = 0.0;
-    while (above + pmf[static_cast<size_t>(hi)] <= tail) above += pmf[static_cast<size_t>(hi--)];
+    while (above + pmf[static_cast<size_t>(hi)] <= tail)
+        above += pmf[static_cast<size_t>(hi--)];
     return {lo, hi};
 }
 
@@ -65,7 +72,8 @@ double t_density(double t, double nu) {
 double simpson(double (*f)(double, double), double param, double a, double b, int intervals) {
     const double h = (b - a) / intervals;
     double sum = f(a, param) + f(b, param);
-    for (int i = 1; i < intervals; ++i) sum += (i % 2 ? 4.0 : 2.0) * f(a + i * h, param);
+    for (int i = 1; i < intervals; ++i)
+        sum += (i % 2 ? 4.0 : 2.0) * f(a + i * h, param);
     return sum * h / 3.0;
 }
 
@@ -97,7 +105,8 @@ TEST_CASE("chi2 harness accepts correct samplers", "[stat]") {
         const Chi2Result r = chi2_test_sphere(
             [](Rng& rng) -> std::optional<vec3> {
                 const vec3 w = square_to_uniform_sphere(next2(rng));
-                if (!(w.z > 0.0f)) return std::nullopt;
+                if (!(w.z > 0.0f))
+                    return std::nullopt;
                 return w;
             },
             [](const vec3& w) { return w.z > 0.0f ? 1.0 / (4.0 * kPiD) : 0.0; }, 500000, 32, 64,
@@ -116,7 +125,8 @@ TEST_CASE("chi2 harness rejects samplers that do not match their pdf", "[stat]")
             [](Rng& rng) -> std::optional<vec3> {
                 vec3 w = square_to_uniform_sphere(next2(rng));
                 w.z = std::abs(w.z);
-                if (!(w.z > 0.0f)) return std::nullopt;
+                if (!(w.z > 0.0f))
+                    return std::nullopt;
                 return w;
             },
             cosine_pdf, 200000, 32, 64, 0.01, kTests, 4);
@@ -130,7 +140,8 @@ TEST_CASE("chi2 harness rejects samplers that do not match their pdf", "[stat]")
         const Chi2Result r = chi2_test_sphere(
             [](Rng& rng) -> std::optional<vec3> {
                 const std::optional<vec3> w = cosine_sampler(rng);
-                if (!w) return w;
+                if (!w)
+                    return w;
                 const float phi = std::atan2(w->y, w->x) * 0.98f;
                 const float s = std::sqrt(w->x * w->x + w->y * w->y);
                 return vec3(s * std::cos(phi), s * std::sin(phi), w->z);
@@ -145,7 +156,8 @@ TEST_CASE("chi2 harness rejects samplers that do not match their pdf", "[stat]")
         const Chi2Result r = chi2_test_sphere(
             [](Rng& rng) -> std::optional<vec3> {
                 const vec3 w = square_to_uniform_sphere(next2(rng));
-                if (!(w.z > 0.1f)) return std::nullopt;
+                if (!(w.z > 0.1f))
+                    return std::nullopt;
                 return w;
             },
             [](const vec3& w) { return w.z > 0.0f ? 1.0 / (4.0 * kPiD) : 0.0; }, 200000, 32, 64,
@@ -168,7 +180,8 @@ TEST_CASE("chi2 harness reports broken samplers and pdfs", "[stat]") {
         const Chi2Result r = chi2_test_sphere(
             [](Rng& rng) -> std::optional<vec3> {
                 const std::optional<vec3> w = cosine_sampler(rng);
-                if (w && w->z > 0.999f) return vec3(std::numeric_limits<float>::quiet_NaN());
+                if (w && w->z > 0.999f)
+                    return vec3(std::numeric_limits<float>::quiet_NaN());
                 return w;
             },
             cosine_pdf, 100000, 16, 32, 0.01, 1, 8);
@@ -179,7 +192,8 @@ TEST_CASE("chi2 harness reports broken samplers and pdfs", "[stat]") {
         const Chi2Result r = chi2_test_sphere(
             [](Rng& rng) -> std::optional<vec3> {
                 const std::optional<vec3> w = cosine_sampler(rng);
-                if (!w) return w;
+                if (!w)
+                    return w;
                 return *w * 1.01f;
             },
             cosine_pdf, 1000, 16, 32, 0.01, 1, 9);
@@ -204,7 +218,8 @@ TEST_CASE("chi2 harness reports broken samplers and pdfs", "[stat]") {
         CHECK(r.reason.find("pdf() returned") != std::string::npos);
     }
     SECTION("odd theta_bins: the horizon would not be a cell edge") {
-        const Chi2Result r = chi2_test_sphere(cosine_sampler, cosine_pdf, 1000, 15, 32, 0.01, 1, 12);
+        const Chi2Result r =
+            chi2_test_sphere(cosine_sampler, cosine_pdf, 1000, 15, 32, 0.01, 1, 12);
         CHECK_FALSE(r.passed);
         CHECK(r.reason.find("invalid") != std::string::npos);
     }
@@ -272,8 +287,10 @@ TEST_CASE("incomplete gamma and the chi-square CDF match closed forms", "[stat]"
                 return std::exp(-x + j * std::log(x) - std::lgamma(j + 1.0));
             };
             double q = 0.0, p = 0.0;
-            for (int j = 0; j < a; ++j) q += poisson(j);
-            for (int j = a; j < 4 * a + 100; ++j) p += poisson(j);
+            for (int j = 0; j < a; ++j)
+                q += poisson(j);
+            for (int j = a; j < 4 * a + 100; ++j)
+                p += poisson(j);
             INFO("a = " << a << ", x = " << x);
             CHECK(regularized_gamma_q(a, x) == Approx(q).epsilon(1e-10));
             CHECK(regularized_gamma_p(a, x) == Approx(p).epsilon(1e-10));
@@ -320,8 +337,8 @@ TEST_CASE("incomplete beta and the t CDF match closed forms", "[stat]") {
     for (int k = 5; k <= 25; k += 5) {
         double tail = 0.0;
         for (int j = k; j <= n; ++j) {
-            tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(j + 1.0) - std::lgamma(n - j + 1.0) +
-                             j * std::log(p) + (n - j) * std::log1p(-p));
+            tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(j + 1.0) -
+                             std::lgamma(n - j + 1.0) + j * std::log(p) + (n - j) * std::log1p(-p));
         }
         INFO("k = " << k);
         CHECK(regularized_incomplete_beta(k, n - k + 1, p) == Approx(tail).epsilon(1e-11));
@@ -345,7 +362,8 @@ TEST_CASE("RunningStats matches a two-pass computation", "[stat]") {
     // A large offset defeats the naive sum-of-squares formula; Welford must not care.
     Rng rng(42, 0);
     std::vector<double> xs;
-    for (int i = 0; i < 10000; ++i) xs.push_back(1e9 + standard_normal(rng));
+    for (int i = 0; i < 10000; ++i)
+        xs.push_back(1e9 + standard_normal(rng));
     RunningStats all, first, second;
     for (size_t i = 0; i < xs.size(); ++i) {
         all.add(xs[i]);
@@ -353,10 +371,12 @@ TEST_CASE("RunningStats matches a two-pass computation", "[stat]") {
     }
     // Reference from the exact differences x - 1e9 (Sterbenz), two passes.
     double mean_d = 0.0;
-    for (double x : xs) mean_d += x - 1e9;
+    for (double x : xs)
+        mean_d += x - 1e9;
     mean_d /= static_cast<double>(xs.size());
     double m2 = 0.0;
-    for (double x : xs) m2 += (x - 1e9 - mean_d) * (x - 1e9 - mean_d);
+    for (double x : xs)
+        m2 += (x - 1e9 - mean_d) * (x - 1e9 - mean_d);
     const double mean = 1e9 + mean_d;
     const double var = m2 / static_cast<double>(xs.size() - 1);
     CHECK(all.count() == 10000);
@@ -383,7 +403,8 @@ TEST_CASE("t-tests: uniform p-values under the null, tiny ones under a shift", "
         int rejections = 0;
         for (int run = 0; run < kRuns; ++run) {
             RunningStats s;
-            for (int i = 0; i < 20; ++i) s.add(3.0 + 2.0 * standard_normal(rng));
+            for (int i = 0; i < 20; ++i)
+                s.add(3.0 + 2.0 * standard_normal(rng));
             rejections += t_test(s, 3.0).p_value < 0.05;
         }
         INFO("rejections: " << rejections << " of " << kRuns);
@@ -391,7 +412,8 @@ TEST_CASE("t-tests: uniform p-values under the null, tiny ones under a shift", "
         CHECK(rejections <= band.second);
 
         RunningStats shifted;
-        for (int i = 0; i < 100; ++i) shifted.add(1.0 + standard_normal(rng));
+        for (int i = 0; i < 100; ++i)
+            shifted.add(1.0 + standard_normal(rng));
         const TTestResult r = t_test(shifted, 0.0);
         CHECK(r.t > 0.0);
         CHECK(r.dof == 99.0);
@@ -401,8 +423,10 @@ TEST_CASE("t-tests: uniform p-values under the null, tiny ones under a shift", "
         int rejections = 0;
         for (int run = 0; run < kRuns; ++run) {
             RunningStats a, b;
-            for (int i = 0; i < 15; ++i) a.add(standard_normal(rng));
-            for (int i = 0; i < 40; ++i) b.add(3.0 * standard_normal(rng));
+            for (int i = 0; i < 15; ++i)
+                a.add(standard_normal(rng));
+            for (int i = 0; i < 40; ++i)
+                b.add(3.0 * standard_normal(rng));
             rejections += welch_t_test(a, b).p_value < 0.05;
         }
         INFO("rejections: " << rejections << " of " << kRuns);
@@ -410,8 +434,10 @@ TEST_CASE("t-tests: uniform p-values under the null, tiny ones under a shift", "
         CHECK(rejections <= band.second);
 
         RunningStats a, b;
-        for (int i = 0; i < 100; ++i) a.add(standard_normal(rng));
-        for (int i = 0; i < 100; ++i) b.add(1.5 + 2.0 * standard_normal(rng));
+        for (int i = 0; i < 100; ++i)
+            a.add(standard_normal(rng));
+        for (int i = 0; i < 100; ++i)
+            b.add(1.5 + 2.0 * standard_normal(rng));
         const TTestResult r = welch_t_test(a, b);
         CHECK(r.t < 0.0);
         CHECK(r.p_value < 1e-8);
@@ -428,7 +454,8 @@ TEST_CASE("t-tests: uniform p-values under the null, tiny ones under a shift", "
     }
     SECTION("degenerate inputs") {
         RunningStats constant;
-        for (int i = 0; i < 5; ++i) constant.add(2.0);
+        for (int i = 0; i < 5; ++i)
+            constant.add(2.0);
         CHECK(t_test(constant, 2.0).p_value == 1.0);
         CHECK(t_test(constant, 2.5).p_value == 0.0);
         RunningStats one;

@@ -59,17 +59,18 @@ void run(const std::string& label, const std::function<std::unique_ptr<Bsdf>()>&
             [&](Rng& rng) -> std::optional<vec3> {
                 const vec2 u(rng.uniform(), rng.uniform());
                 const auto s = bsdf->sample(wo, u, rng.uniform());
-                if (!s) return std::nullopt;
+                if (!s)
+                    return std::nullopt;
                 delta_samples += s->delta;
                 return s->wi;
             },
             [&](const vec3& wi) { return static_cast<double>(bsdf->pdf(wo, wi)); }, kSamples,
             kThetaBins, kPhiBins, kFamilyAlpha, kTestCount, seed++);
         if (verbose()) {
-            std::printf("chi2 %-22s theta_o %5.1f: p = %.4g (chi2 %.1f, dof %d), integral %.6f, "
-                        "rejected %d\n",
-                        label.c_str(), theta, r.p_value, r.chi2, r.dof, r.pdf_integral,
-                        r.rejected_samples);
+            std::printf(
+                "chi2 %-22s theta_o %5.1f: p = %.4g (chi2 %.1f, dof %d), integral %.6f, "
+                "rejected %d\n",
+                label.c_str(), theta, r.p_value, r.chi2, r.dof, r.pdf_integral, r.rejected_samples);
         }
         INFO(label << ", theta_o = " << theta << " deg: " << r.reason);
         CHECK(r.passed);
@@ -80,20 +81,23 @@ void run(const std::string& label, const std::function<std::unique_ptr<Bsdf>()>&
 }  // namespace
 
 TEST_CASE("lambert sampling matches its pdf", "[stat]") {
-    run("lambert", [] { return make_lambert(Spectrum(0.7f)); }, 100);
+    run(
+        "lambert", [] { return make_lambert(Spectrum(0.7f)); }, 100);
 }
 
 TEST_CASE("conductor (GGX visible normals) sampling matches its pdf", "[stat]") {
     std::uint64_t seed = 200;
     for (float alpha : {0.05f, 0.2f, 0.5f, 1.0f}) {
-        run("conductor alpha " + std::to_string(alpha).substr(0, 4),
+        run(
+            "conductor alpha " + std::to_string(alpha).substr(0, 4),
             [alpha] { return make_conductor(Spectrum(0.9f, 0.6f, 0.3f), alpha); }, seed);
         seed += 100;
     }
 }
 
 TEST_CASE("mix sampling matches its pdf", "[stat]") {
-    run("mix(lambert, cond 0.3)",
+    run(
+        "mix(lambert, cond 0.3)",
         [] {
             return make_mix(make_lambert(Spectrum(0.7f)),
                             make_conductor(Spectrum(0.9f, 0.6f, 0.3f), 0.3f), 0.4f);

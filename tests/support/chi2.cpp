@@ -41,7 +41,8 @@ struct GaussLegendre {
                 dp = N * (z * p1 - p0) / (z * z - 1.0);
                 const double step = p1 / dp;
                 z -= step;
-                if (std::abs(step) < 1e-16) break;
+                if (std::abs(step) < 1e-16)
+                    break;
             }
             x[i] = z;
             w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
@@ -79,14 +80,15 @@ double gl_rect(const Integrand& f, double t0, double t1, double p0, double p1) {
     for (int i = 0; i < kOrder; ++i) {
         const double theta = tm + th * gl.x[i];
         double row = 0.0;
-        for (int j = 0; j < kOrder; ++j) row += gl.w[j] * f(direction(theta, pm + ph * gl.x[j]));
+        for (int j = 0; j < kOrder; ++j)
+            row += gl.w[j] * f(direction(theta, pm + ph * gl.x[j]));
         sum += gl.w[i] * std::sin(theta) * row;
     }
     return sum * th * ph;
 }
 
-double adaptive_rect(const Integrand& f, double t0, double t1, double p0, double p1,
-                     double coarse, double tol, int depth) {
+double adaptive_rect(const Integrand& f, double t0, double t1, double p0, double p1, double coarse,
+                     double tol, int depth) {
     const double tm = 0.5 * (t0 + t1), pm = 0.5 * (p0 + p1);
     const double q[4] = {gl_rect(f, t0, tm, p0, pm), gl_rect(f, tm, t1, p0, pm),
                          gl_rect(f, t0, tm, pm, p1), gl_rect(f, tm, t1, pm, p1)};
@@ -105,7 +107,8 @@ double adaptive_rect(const Integrand& f, double t0, double t1, double p0, double
 
 // The cell cos(theta) in [z0, z1], phi in [p0, p1].
 double integrate_cell(const Integrand& f, double z0, double z1, double p0, double p1, double tol) {
-    const double t0 = std::acos(std::clamp(z1, -1.0, 1.0)), t1 = std::acos(std::clamp(z0, -1.0, 1.0));
+    const double t0 = std::acos(std::clamp(z1, -1.0, 1.0)),
+                 t1 = std::acos(std::clamp(z0, -1.0, 1.0));
     return adaptive_rect(f, t0, t1, p0, p1, gl_rect(f, t0, t1, p0, p1), tol, 0);
 }
 
@@ -124,7 +127,9 @@ std::vector<double> integrate_cells(const Integrand& f, int theta_bins, int phi_
 
 // ------------------------------------------------------ incomplete gamma
 
-double log_gamma_prefactor(double a, double x) { return -x + a * std::log(x) - std::lgamma(a); }
+double log_gamma_prefactor(double a, double x) {
+    return -x + a * std::log(x) - std::lgamma(a);
+}
 
 // P(a, x) by the series gamma(a, x) = e^-x x^a sum_n x^n / (a (a+1) ... (a+n)).
 double gamma_p_series(double a, double x) {
@@ -140,7 +145,8 @@ double gamma_p_series(double a, double x) {
 }
 
 // Q(a, x) by its continued fraction (modified Lentz),
-// Q = e^-x x^a / Gamma(a) * 1 / (x + 1 - a - 1 (1 - a) / (x + 3 - a - 2 (2 - a) / (x + 5 - a - ...))).
+// Q = e^-x x^a / Gamma(a) * 1 / (x + 1 - a - 1 (1 - a) / (x + 3 - a - 2 (2 - a) / (x + 5 - a -
+// ...))).
 double gamma_q_continued_fraction(double a, double x) {
     constexpr double tiny = 1e-300;
     double b = x + 1.0 - a;
@@ -149,13 +155,16 @@ double gamma_q_continued_fraction(double a, double x) {
         const double an = -i * (i - a);
         b += 2.0;
         d = an * d + b;
-        if (std::abs(d) < tiny) d = tiny;
+        if (std::abs(d) < tiny)
+            d = tiny;
         c = b + an / c;
-        if (std::abs(c) < tiny) c = tiny;
+        if (std::abs(c) < tiny)
+            c = tiny;
         d = 1.0 / d;
         const double delta = d * c;
         h *= delta;
-        if (std::abs(delta - 1.0) < 1e-16) return h * std::exp(log_gamma_prefactor(a, x));
+        if (std::abs(delta - 1.0) < 1e-16)
+            return h * std::exp(log_gamma_prefactor(a, x));
     }
     return kNaN;
 }
@@ -180,29 +189,38 @@ struct Cell {
 }  // namespace
 
 double regularized_gamma_p(double a, double x) {
-    if (!(a > 0.0) || !(x >= 0.0)) return kNaN;
-    if (x == 0.0) return 0.0;
-    if (std::isinf(x)) return 1.0;
+    if (!(a > 0.0) || !(x >= 0.0))
+        return kNaN;
+    if (x == 0.0)
+        return 0.0;
+    if (std::isinf(x))
+        return 1.0;
     return x < a + 1.0 ? gamma_p_series(a, x) : 1.0 - gamma_q_continued_fraction(a, x);
 }
 
 double regularized_gamma_q(double a, double x) {
-    if (!(a > 0.0) || !(x >= 0.0)) return kNaN;
-    if (x == 0.0) return 1.0;
-    if (std::isinf(x)) return 0.0;
+    if (!(a > 0.0) || !(x >= 0.0))
+        return kNaN;
+    if (x == 0.0)
+        return 1.0;
+    if (std::isinf(x))
+        return 0.0;
     return x < a + 1.0 ? 1.0 - gamma_p_series(a, x) : gamma_q_continued_fraction(a, x);
 }
 
 double chi2_cdf(double x, double dof) {
-    if (!(dof > 0.0) || std::isnan(x)) return kNaN;
+    if (!(dof > 0.0) || std::isnan(x))
+        return kNaN;
     return x <= 0.0 ? 0.0 : regularized_gamma_p(0.5 * dof, 0.5 * x);
 }
 
 double integrate_sphere(const std::function<double(const vec3&)>& f, int theta_bins, int phi_bins,
                         double cell_tolerance) {
-    if (theta_bins < 1 || phi_bins < 1) return kNaN;
+    if (theta_bins < 1 || phi_bins < 1)
+        return kNaN;
     double sum = 0.0;
-    for (double c : integrate_cells(f, theta_bins, phi_bins, cell_tolerance)) sum += c;
+    for (double c : integrate_cells(f, theta_bins, phi_bins, cell_tolerance))
+        sum += c;
     return sum;
 }
 
@@ -237,7 +255,8 @@ Chi2Result chi2_test_sphere(const DirectionSampler& sampler, const DirectionPdf&
     const std::vector<double> integrals =
         integrate_cells(checked_pdf, theta_bins, phi_bins, 0.01 / n);
     double total = 0.0;
-    for (double c : integrals) total += c;
+    for (double c : integrals)
+        total += c;
     result.pdf_integral = total;
     if (!pdf_error.empty()) {
         result.reason = pdf_error;
@@ -276,7 +295,8 @@ Chi2Result chi2_test_sphere(const DirectionSampler& sampler, const DirectionPdf&
         }
         const double z = std::clamp(static_cast<double>(w->z) / len, -1.0, 1.0);
         double phi = std::atan2(static_cast<double>(w->y), static_cast<double>(w->x));
-        if (phi < 0.0) phi += kTwoPi;
+        if (phi < 0.0)
+            phi += kTwoPi;
         const int iz = std::min(theta_bins - 1, static_cast<int>((z + 1.0) * 0.5 * theta_bins));
         const int ip = std::min(phi_bins - 1, static_cast<int>(phi / kTwoPi * phi_bins));
         ++observed[static_cast<size_t>(iz) * phi_bins + ip];
@@ -312,9 +332,9 @@ Chi2Result chi2_test_sphere(const DirectionSampler& sampler, const DirectionPdf&
             kept.push_back(pool);
         } else {
             // Too small to stand alone: merge it into the smallest kept cell.
-            auto smallest = std::min_element(kept.begin(), kept.end(), [](const Cell& a, const Cell& b) {
-                return a.expected < b.expected;
-            });
+            auto smallest = std::min_element(
+                kept.begin(), kept.end(),
+                [](const Cell& a, const Cell& b) { return a.expected < b.expected; });
             smallest->expected += pool.expected;
             smallest->observed += pool.observed;
             smallest->index = -2;

@@ -32,11 +32,11 @@ struct Chi2Result {
     double p_value = std::numeric_limits<double>::quiet_NaN();
     /// Integral of pdf() over the sphere; NaN when not computed.
     double pdf_integral = std::numeric_limits<double>::quiet_NaN();
-    double chi2 = 0.0;       ///< the statistic, sum (observed - expected)^2 / expected
-    int dof = 0;             ///< cells after pooling, minus 1
-    double threshold = 0.0;  ///< Sidak-corrected per-test significance level
+    double chi2 = 0.0;         ///< the statistic, sum (observed - expected)^2 / expected
+    int dof = 0;               ///< cells after pooling, minus 1
+    double threshold = 0.0;    ///< Sidak-corrected per-test significance level
     int rejected_samples = 0;  ///< how often the sampler returned nullopt
-    std::string reason;      ///< empty when passed; otherwise why not
+    std::string reason;        ///< empty when passed; otherwise why not
 };
 
 using DirectionSampler = std::function<std::optional<vec3>(Rng&)>;
@@ -65,8 +65,8 @@ Chi2Result chi2_test_sphere(const DirectionSampler& sampler, const DirectionPdf&
 /// even theta_bins when f is discontinuous at the horizon, and cells smaller
 /// than the narrowest feature of f (a lobe that falls between all nodes of a
 /// cell is missed). Directions passed to f are unit vectors (to float precision).
-double integrate_sphere(const std::function<double(const vec3&)>& f, int theta_bins,
-                        int phi_bins, double cell_tolerance = 1e-10);
+double integrate_sphere(const std::function<double(const vec3&)>& f, int theta_bins, int phi_bins,
+                        double cell_tolerance = 1e-10);
 
 /// Regularised lower incomplete gamma function P(a, x) = gamma(a, x) / Gamma(a),
 /// a > 0, x >= 0 (NaN otherwise); series for x < a + 1, continued fraction

@@ -15,7 +15,7 @@ namespace fsdiff {
 /// mean is large compared to their spread: values are accumulated relative to
 /// the first one, so rounding errors scale with the spread, not the mean.
 class RunningStats {
-public:
+  public:
     void add(double x);
     /// Combines with statistics of another, disjoint stream (e.g. one per
     /// thread); the result equals adding all values to one accumulator.
@@ -33,7 +33,7 @@ public:
     double min() const { return min_; }
     double max() const { return max_; }
 
-private:
+  private:
     std::int64_t n_ = 0;
     double shift_ = 0.0;  // the first value; mean_ and m2_ are of x - shift_
     double mean_ = 0.0;

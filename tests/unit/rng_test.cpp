@@ -6,7 +6,7 @@
 
 using namespace fsdiff;
 
-TEST_CASE("rng: uniform() stays in [0, 1) and has mean 1/2, variance 1/12", "[rng]") {
+TEST_CASE("rng: uniform() stays below 1, not below 0, with mean 1/2 and variance 1/12", "[rng]") {
     Rng rng(42, 7);
     RunningStats s;
     for (int i = 0; i < 200000; ++i) {

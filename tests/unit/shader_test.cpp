@@ -23,6 +23,10 @@ namespace {
 constexpr double kPiD = 3.14159265358979323846;
 constexpr double kDeg = kPiD / 180.0;
 
+double sq(double x) {
+    return x * x;
+}
+
 // Quadrature grid for integrals over the sphere: even, so the horizon is a
 // cell edge, and fine enough for the narrowest lobe tested (alpha = 0.05).
 constexpr int kThetaBins = 32, kPhiBins = 64;
@@ -53,19 +57,22 @@ std::vector<NamedBsdf> non_delta_shaders() {
     std::vector<NamedBsdf> v;
     v.push_back({"lambert", make_lambert(Spectrum(0.5f, 0.7f, 0.9f))});
     for (float alpha : {0.05f, 0.2f, 0.5f, 1.0f}) {
-        v.push_back({"conductor alpha " + std::to_string(alpha), make_conductor(kCopperish, alpha)});
+        v.push_back(
+            {"conductor alpha " + std::to_string(alpha), make_conductor(kCopperish, alpha)});
     }
-    v.push_back({"mix", make_mix(make_lambert(Spectrum(0.8f)), make_conductor(kCopperish, 0.3f),
-                                 0.4f)});
+    v.push_back(
+        {"mix", make_mix(make_lambert(Spectrum(0.8f)), make_conductor(kCopperish, 0.3f), 0.4f)});
     return v;
 }
 
-double max_rel_error(const Spectrum& a, const Spectrum& b) {
+// Largest per-channel relative difference (Spectrum converts to dvec3).
+double max_rel_error(const dvec3& a, const dvec3& b) {
     double worst = 0.0;
     for (int c = 0; c < 3; ++c) {
         const double x = a[c], y = b[c];
         const double scale = std::max(std::abs(x), std::abs(y));
-        if (scale > 0.0) worst = std::max(worst, std::abs(x - y) / scale);
+        if (scale > 0.0)
+            worst = std::max(worst, std::abs(x - y) / scale);
     }
     return worst;
 }
@@ -75,19 +82,19 @@ double rel_error(double a, double b) {
     return scale > 0.0 ? std::abs(a - b) / scale : 0.0;
 }
 
-Spectrum schlick(const Spectrum& f0, double cos_theta) {
+dvec3 schlick(const Spectrum& f0, double cos_theta) {
     const double c = std::pow(1.0 - cos_theta, 5.0);
-    return Spectrum(static_cast<float>(f0.x + (1.0 - f0.x) * c),
-                    static_cast<float>(f0.y + (1.0 - f0.y) * c),
-                    static_cast<float>(f0.z + (1.0 - f0.z) * c));
+    return dvec3(f0) + (dvec3(1.0) - dvec3(f0)) * c;
 }
 
 // Unpolarised Fresnel reflectance from the angles (Snell + Fresnel's sine and
 // tangent laws), independent of the shader's cosine form.
 double fresnel_from_angles(double n1, double n2, double theta_i) {
-    if (theta_i == 0.0) return sqr(static_cast<float>((n1 - n2) / (n1 + n2)));
+    if (theta_i == 0.0)
+        return sq((n1 - n2) / (n1 + n2));
     const double sin_t = n1 / n2 * std::sin(theta_i);
-    if (sin_t >= 1.0) return 1.0;
+    if (sin_t >= 1.0)
+        return 1.0;
     const double theta_t = std::asin(sin_t);
     const double rs = std::sin(theta_i - theta_t) / std::sin(theta_i + theta_t);
     const double rp = std::tan(theta_i - theta_t) / std::tan(theta_i + theta_t);
@@ -100,16 +107,18 @@ TEST_CASE("shader names and delta flags", "[shader]") {
     CHECK(make_lambert(Spectrum(0.5f))->name() == "lambert");
     CHECK(make_conductor(Spectrum(0.5f), 0.3f)->name() == "conductor");
     CHECK(make_dielectric(1.5f, Spectrum(1.0f))->name() == "dielectric");
-    CHECK(make_mix(make_lambert(Spectrum(0.5f)), make_lambert(Spectrum(0.2f)), 0.5f)->name() == "mix");
+    CHECK(make_mix(make_lambert(Spectrum(0.5f)), make_lambert(Spectrum(0.2f)), 0.5f)->name() ==
+          "mix");
     CHECK_FALSE(make_lambert(Spectrum(0.5f))->is_delta());
     CHECK_FALSE(make_conductor(Spectrum(0.5f), 2e-4f)->is_delta());
     CHECK(make_conductor(Spectrum(0.5f), 1e-4f)->is_delta());
     CHECK(make_conductor(Spectrum(0.5f), 0.0f)->is_delta());
     CHECK(make_dielectric(1.5f, Spectrum(1.0f))->is_delta());
-    CHECK(make_mix(make_dielectric(1.5f, Spectrum(1.0f)), make_conductor(Spectrum(1.0f), 0.0f), 0.5f)
-              ->is_delta());
-    CHECK_FALSE(
-        make_mix(make_lambert(Spectrum(0.5f)), make_dielectric(1.5f, Spectrum(1.0f)), 0.5f)->is_delta());
+    CHECK(
+        make_mix(make_dielectric(1.5f, Spectrum(1.0f)), make_conductor(Spectrum(1.0f), 0.0f), 0.5f)
+            ->is_delta());
+    CHECK_FALSE(make_mix(make_lambert(Spectrum(0.5f)), make_dielectric(1.5f, Spectrum(1.0f)), 0.5f)
+                    ->is_delta());
     CHECK_THROWS(make_dielectric(0.0f, Spectrum(1.0f)));
     CHECK_THROWS(make_conductor(Spectrum(1.0f), -0.1f));
     CHECK_THROWS(make_mix(make_lambert(Spectrum(0.5f)), make_lambert(Spectrum(0.5f)), 1.5f));
@@ -167,13 +176,15 @@ TEST_CASE("pdf integrates to at most 1, and to the fraction of samples kept", "[
                 kPhiBins);
             CHECK(integral > 0.0);
             CHECK(integral <= 1.0 + 1e-6);
-            if (label == "lambert") CHECK(integral == Approx(1.0).epsilon(1e-6));
+            if (label == "lambert")
+                CHECK(integral == Approx(1.0).epsilon(1e-6));
             // Samples lost below the horizon are exactly the missing mass:
             // binomial 5-sigma band plus the quadrature error.
             Rng rng(17, 0);
             int kept = 0;
             for (int i = 0; i < kSamples; ++i) {
-                kept += bsdf->sample(wo, vec2(rng.uniform(), rng.uniform()), rng.uniform()).has_value();
+                kept +=
+                    bsdf->sample(wo, vec2(rng.uniform(), rng.uniform()), rng.uniform()).has_value();
             }
             const double fraction = static_cast<double>(kept) / kSamples;
             const double sigma = std::sqrt(std::max(integral * (1.0 - integral), 0.0) / kSamples);
@@ -192,7 +203,8 @@ TEST_CASE("sample weight equals eval / pdf and the reported pdf equals pdf()", "
             int samples = 0, wrong_side = 0, deltas = 0;
             for (int i = 0; i < 4000; ++i) {
                 const auto s = bsdf->sample(wo, vec2(rng.uniform(), rng.uniform()), rng.uniform());
-                if (!s) continue;
+                if (!s)
+                    continue;
                 ++samples;
                 deltas += s->delta;
                 wrong_side += (s->wi.z > 0.0f) != (wo.z > 0.0f);
@@ -214,7 +226,8 @@ TEST_CASE("eval is reciprocal for lambert and conductor", "[shader]") {
     std::vector<NamedBsdf> shaders;
     shaders.push_back({"lambert", make_lambert(Spectrum(0.5f, 0.7f, 0.9f))});
     for (float alpha : {0.05f, 0.2f, 0.5f, 1.0f}) {
-        shaders.push_back({"conductor " + std::to_string(alpha), make_conductor(kCopperish, alpha)});
+        shaders.push_back(
+            {"conductor " + std::to_string(alpha), make_conductor(kCopperish, alpha)});
     }
     Rng rng(11, 2);
     for (const auto& [label, bsdf] : shaders) {
@@ -238,6 +251,62 @@ TEST_CASE("eval is reciprocal for lambert and conductor", "[shader]") {
     }
 }
 
+TEST_CASE("conductor eval and pdf match the textbook GGX formulas", "[shader]") {
+    // Reference in double from the angle form (Walter et al. 2007; Heitz 2014
+    // for height-correlated Smith G2 and the visible-normal pdf), independent of
+    // the shader's s(w) rewriting; checks D, G2, Fresnel and the pdf's G1.
+    Rng rng(31, 5);
+    for (float alpha : {0.05f, 0.2f, 0.5f, 1.0f}) {
+        const auto bsdf = make_conductor(kCopperish, alpha);
+        const double a2 = static_cast<double>(alpha) * static_cast<double>(alpha);
+        const auto lambda = [a2](const dvec3& w) {
+            const double tan2 = (1.0 - w.z * w.z) / (w.z * w.z);
+            return 0.5 * (-1.0 + std::sqrt(1.0 + a2 * tan2));
+        };
+        double worst_eval = 0.0, worst_pdf = 0.0;
+        for (int i = 0; i < 2000; ++i) {
+            const float side = i % 2 ? 1.0f : -1.0f;
+            vec3 wo = spherical(85.0 * rng.uniform_double(), 2.0 * kPiD * rng.uniform_double());
+            vec3 wi = spherical(85.0 * rng.uniform_double(), 2.0 * kPiD * rng.uniform_double());
+            wo.z *= side;
+            wi.z *= side;
+            // The upper-hemisphere configuration (the shader mirrors the back side).
+            const dvec3 o(wo.x, wo.y, std::abs(wo.z)), in(wi.x, wi.y, std::abs(wi.z));
+            const dvec3 h = glm::normalize(o + in);
+            const double cos_h = h.z, tan2_h = (1.0 - cos_h * cos_h) / (cos_h * cos_h);
+            const double d = 1.0 / (kPiD * a2 * std::pow(cos_h, 4.0) * (1.0 + tan2_h / a2) *
+                                    (1.0 + tan2_h / a2));
+            const double g2 = 1.0 / (1.0 + lambda(o) + lambda(in));
+            const double g1 = 1.0 / (1.0 + lambda(o));
+            const dvec3 expected =
+                schlick(kCopperish, glm::dot(o, h)) * (d * g2 / (4.0 * o.z * in.z) * in.z);
+            const double expected_pdf = g1 * glm::dot(o, h) * d / o.z / (4.0 * glm::dot(o, h));
+            worst_eval = std::max(worst_eval, max_rel_error(bsdf->eval(wo, wi), expected));
+            worst_pdf = std::max(worst_pdf, rel_error(bsdf->pdf(wo, wi), expected_pdf));
+        }
+        INFO("alpha " << alpha);
+        CHECK(worst_eval < 1e-4);
+        CHECK(worst_pdf < 1e-4);
+    }
+}
+
+TEST_CASE("conductor at normal incidence keeps 1 / (1 + alpha^2) of its samples", "[shader]") {
+    // For wo = n, visible normals are distributed as D(m) cos(m); the reflected
+    // direction is below the horizon iff theta_m > 45 degrees, and
+    // P(tan^2 theta_m > 1) = alpha^2 / (1 + alpha^2) for GGX: the pdf integral
+    // has this closed form.
+    for (float alpha : {0.05f, 0.2f, 0.5f, 1.0f}) {
+        const auto bsdf = make_conductor(kCopperish, alpha);
+        const vec3 wo(0.0f, 0.0f, 1.0f);
+        const double integral =
+            integrate_sphere([&](const vec3& w) { return static_cast<double>(bsdf->pdf(wo, w)); },
+                             kThetaBins, kPhiBins);
+        const double a2 = static_cast<double>(alpha) * static_cast<double>(alpha);
+        INFO("alpha " << alpha);
+        CHECK(integral == Approx(1.0 / (1.0 + a2)).epsilon(1e-6));
+    }
+}
+
 TEST_CASE("opaque shaders scatter nothing to the other side", "[shader]") {
     const auto shaders = non_delta_shaders();
     for (const auto& [label, bsdf] : shaders) {
@@ -255,13 +324,14 @@ TEST_CASE("opaque shaders scatter nothing to the other side", "[shader]") {
     }
 }
 
-TEST_CASE("Monte Carlo albedo matches quadrature; energy is conserved", "[shader]") {
+TEST_CASE("Monte Carlo albedo matches quadrature and energy is conserved", "[shader]") {
     // E[weight] = integral of eval over the sphere (rejected samples count 0),
     // so a sampler, pdf or weight inconsistent with eval shows up here.
     std::vector<NamedBsdf> shaders;
     shaders.push_back({"white lambert", make_lambert(Spectrum(1.0f))});
     for (float alpha : {0.05f, 0.2f, 0.5f, 1.0f}) {
-        shaders.push_back({"white conductor " + std::to_string(alpha), make_conductor(Spectrum(1.0f), alpha)});
+        shaders.push_back(
+            {"white conductor " + std::to_string(alpha), make_conductor(Spectrum(1.0f), alpha)});
     }
     shaders.push_back({"white mix", make_mix(make_lambert(Spectrum(1.0f)),
                                              make_conductor(Spectrum(1.0f), 0.3f), 0.4f)});
@@ -307,7 +377,8 @@ TEST_CASE("smooth conductor is a mirror with Schlick Fresnel", "[shader]") {
             CHECK(s->wi.x == -wo.x);
             CHECK(s->wi.y == -wo.y);
             CHECK(s->wi.z == wo.z);
-            CHECK(max_rel_error(s->weight, schlick(f0, std::abs(static_cast<double>(wo.z)))) < 1e-5);
+            CHECK(max_rel_error(s->weight, schlick(f0, std::abs(static_cast<double>(wo.z)))) <
+                  1e-5);
             CHECK(is_black(bsdf->eval(wo, s->wi)));
             CHECK(bsdf->pdf(wo, s->wi) == 0.0f);
         }
@@ -326,32 +397,33 @@ TEST_CASE("dielectric: Fresnel reflection probability, Snell refraction, TIR", "
     CHECK(glass->is_delta());
     // Outside (n1 = 1, n2 = eta) and inside (n1 = eta, n2 = 1); inside beyond
     // the critical angle asin(1 / 1.5) = 41.8 degrees everything reflects.
-    for (double theta : {0.0, 10.0, 30.0, 45.0, 60.0, 80.0, 89.0, 160.0, 145.0, 140.0, 135.0,
-                         120.0, 95.0}) {
+    for (double theta :
+         {0.0, 10.0, 30.0, 45.0, 60.0, 80.0, 89.0, 160.0, 145.0, 140.0, 135.0, 120.0, 95.0}) {
         const vec3 wo = spherical(theta, 0.7);
         const bool outside = theta < 90.0;
-        const double n1 = outside ? 1.0 : eta, n2 = outside ? eta : 1.0;
+        const double n1 = outside ? 1.0 : static_cast<double>(eta);
+        const double n2 = outside ? static_cast<double>(eta) : 1.0;
         const double theta_i = outside ? theta * kDeg : (180.0 - theta) * kDeg;
         const double r = fresnel_from_angles(n1, n2, theta_i);
         INFO("theta_o = " << theta << " deg, expected R = " << r);
         CHECK(is_black(glass->eval(wo, vec3(-wo.x, -wo.y, wo.z))));
         CHECK(glass->pdf(wo, vec3(-wo.x, -wo.y, wo.z)) == 0.0f);
 
-        int reflected = 0;
+        int reflected = 0, bad_sample = 0, bad_side = 0, bad_plane = 0;
         double worst_snell = 0.0, worst_weight = 0.0, worst_prob = 0.0;
-        int bad_side = 0, bad_plane = 0;
         for (int k = 0; k < kStrata; ++k) {
             // Stratified uc: the reflected fraction is then R to within 1 / kStrata.
             const float uc = static_cast<float>((k + 0.5) / kStrata);
             const auto s = glass->sample(wo, vec2(0.5f), uc);
-            REQUIRE(s);
-            REQUIRE(s->delta);
-            REQUIRE(std::abs(glm::length(s->wi) - 1.0f) < 1e-5f);
+            if (!s || !s->delta || std::abs(glm::length(s->wi) - 1.0f) > 1e-5f) {
+                ++bad_sample;
+                continue;
+            }
             if (s->wi.z * wo.z > 0.0f) {
                 ++reflected;
                 bad_plane += s->wi.x != -wo.x || s->wi.y != -wo.y || s->wi.z != wo.z;
                 worst_weight = std::max(worst_weight, max_rel_error(s->weight, Spectrum(1.0f)));
-                worst_prob = std::max(worst_prob, std::abs(s->pdf - r));
+                worst_prob = std::max(worst_prob, std::abs(static_cast<double>(s->pdf) - r));
             } else {
                 bad_side += s->wi.z == 0.0f;
                 // Snell: n1 sin(theta_i) = n2 sin(theta_t).
@@ -361,23 +433,32 @@ TEST_CASE("dielectric: Fresnel reflection probability, Snell refraction, TIR", "
                 // The refracted ray stays in the plane of incidence, on the far side of the normal.
                 bad_plane += std::abs(wo.x * s->wi.y - wo.y * s->wi.x) > 1e-6f ||
                              wo.x * s->wi.x + wo.y * s->wi.y > 0.0f;
-                // Radiance scaling 1 / eta_rel^2, eta_rel = n2 / n1 (medium entered over medium left).
-                const Spectrum expected = tint * static_cast<float>(sqr(static_cast<float>(n1 / n2)));
+                // Radiance scaling 1 / eta_rel^2, eta_rel = n2 / n1 (medium entered over medium
+                // left).
+                const dvec3 expected = dvec3(tint) * ((n1 / n2) * (n1 / n2));
                 worst_weight = std::max(worst_weight, max_rel_error(s->weight, expected));
-                worst_prob = std::max(worst_prob, std::abs(s->pdf - (1.0 - r)));
+                worst_prob =
+                    std::max(worst_prob, std::abs(static_cast<double>(s->pdf) - (1.0 - r)));
             }
         }
+        CHECK(bad_sample == 0);
         CHECK(std::abs(static_cast<double>(reflected) / kStrata - r) <= 1.0 / kStrata + 1e-6);
         CHECK(worst_snell < 1e-6);
         CHECK(worst_weight < 1e-6);
         CHECK(worst_prob < 1e-6);
         CHECK(bad_side == 0);
         CHECK(bad_plane == 0);
-        if (!outside && std::sin(theta_i) * eta >= 1.0) CHECK(reflected == kStrata);
+        if (!outside && std::sin(theta_i) * static_cast<double>(eta) >= 1.0)
+            CHECK(reflected == kStrata);
     }
-    // Spot values: 4% at normal incidence; Brewster's angle atan(1.5) has Rp = 0, R = Rs / 2.
+    // Spot values: 4% at normal incidence; at Brewster's angle atan(1.5) Rp = 0
+    // and theta_i + theta_t = 90 deg, so R = Rs / 2 = cos^2(2 theta_B) / 2.
     CHECK(glass->sample(vec3(0, 0, 1), vec2(0.5f), 0.0399f)->wi.z > 0.0f);
     CHECK(glass->sample(vec3(0, 0, 1), vec2(0.5f), 0.0401f)->wi.z < 0.0f);
+    const double brewster = std::atan(1.5);
+    const auto b = glass->sample(spherical(brewster / kDeg, 0.0), vec2(0.5f), 0.0f);
+    REQUIRE(b);
+    CHECK(static_cast<double>(b->pdf) == Approx(0.5 * sq(std::cos(2.0 * brewster))).epsilon(1e-5));
     // Refraction at normal incidence from inside: weight eta^2 (radiance spreads out).
     const auto out = glass->sample(vec3(0, 0, -1), vec2(0.5f), 0.5f);
     REQUIRE(out);
@@ -403,7 +484,8 @@ TEST_CASE("mix: component choice, uc reuse, delta components", "[shader]") {
                 CHECK(max_rel_error(s->weight, schlick(f0, std::cos(50.0 * kDeg))) < 1e-5);
             } else {
                 // Only the lambert part is non-delta: weight = 0.7 f_a cos / (0.7 pdf_a) = albedo.
-                CHECK(s->pdf == Approx(0.7f * s->wi.z * static_cast<float>(1.0 / kPiD)).epsilon(1e-5));
+                CHECK(s->pdf ==
+                      Approx(0.7f * s->wi.z * static_cast<float>(1.0 / kPiD)).epsilon(1e-5));
                 CHECK(max_rel_error(s->weight, albedo) < 1e-5);
             }
         }
@@ -421,7 +503,8 @@ TEST_CASE("mix: component choice, uc reuse, delta components", "[shader]") {
         for (int k = 0; k < kStrata; ++k) {
             const auto s = m->sample(wo, vec2(0.2f, 0.6f), static_cast<float>((k + 0.5) / kStrata));
             REQUIRE(s);
-            if (!s->delta) continue;
+            if (!s->delta)
+                continue;
             ++dielectric;
             reflected += s->wi.z > 0.0f;
         }
@@ -434,18 +517,22 @@ TEST_CASE("no NaN or Inf at grazing angles", "[shader]") {
     std::vector<NamedBsdf> shaders;
     shaders.push_back({"lambert", make_lambert(Spectrum(0.8f))});
     for (float alpha : {0.0f, 2e-4f, 1e-3f, 0.05f, 0.5f, 1.0f}) {
-        shaders.push_back({"conductor " + std::to_string(alpha), make_conductor(kCopperish, alpha)});
+        shaders.push_back(
+            {"conductor " + std::to_string(alpha), make_conductor(kCopperish, alpha)});
     }
     shaders.push_back({"dielectric 1.5", make_dielectric(1.5f, Spectrum(1.0f))});
     shaders.push_back({"dielectric 1/1.5", make_dielectric(1.0f / 1.5f, Spectrum(1.0f))});
-    shaders.push_back({"mix", make_mix(make_lambert(Spectrum(0.8f)), make_conductor(kCopperish, 0.3f), 0.4f)});
-    shaders.push_back({"mix delta", make_mix(make_lambert(Spectrum(0.8f)), make_conductor(kCopperish, 0.0f), 0.4f)});
+    shaders.push_back(
+        {"mix", make_mix(make_lambert(Spectrum(0.8f)), make_conductor(kCopperish, 0.3f), 0.4f)});
+    shaders.push_back({"mix delta", make_mix(make_lambert(Spectrum(0.8f)),
+                                             make_conductor(kCopperish, 0.0f), 0.4f)});
 
     std::vector<vec3> dirs;
     for (float z : {1e-7f, -1e-7f, 1e-30f, -1e-30f, 0.0f, 1e-4f}) {
         for (double phi : {0.0, 0.5 * kPiD, 1.0, kPiD, 4.0}) {
             const float r = std::sqrt(1.0f - z * z);
-            dirs.push_back(vec3(r * static_cast<float>(std::cos(phi)), r * static_cast<float>(std::sin(phi)), z));
+            dirs.push_back(vec3(r * static_cast<float>(std::cos(phi)),
+                                r * static_cast<float>(std::sin(phi)), z));
         }
     }
     dirs.push_back(vec3(0, 0, 1));
@@ -465,15 +552,18 @@ TEST_CASE("no NaN or Inf at grazing angles", "[shader]") {
             for (int i = 0; i < 500; ++i) {
                 // Include the corners of the unit square.
                 vec2 u(rng.uniform(), rng.uniform());
-                if (i < 4) u = vec2(i % 2 ? 0x1.fffffep-1f : 0.0f, i / 2 ? 0x1.fffffep-1f : 0.0f);
+                if (i < 4)
+                    u = vec2(i % 2 ? 0x1.fffffep-1f : 0.0f, i / 2 ? 0x1.fffffep-1f : 0.0f);
                 const auto s = bsdf->sample(wo, u, rng.uniform());
-                if (!s) continue;
+                if (!s)
+                    continue;
                 bad += !is_finite(s->wi) || std::abs(glm::length(s->wi) - 1.0f) > 1e-4f;
                 bad += !is_finite(s->weight) || s->weight.x < 0.0f || s->weight.y < 0.0f ||
                        s->weight.z < 0.0f;
                 bad += !std::isfinite(s->pdf) || !(s->pdf > 0.0f);
                 if (!s->delta) {
-                    bad += !std::isfinite(bsdf->pdf(wo, s->wi)) || !is_finite(bsdf->eval(wo, s->wi));
+                    bad +=
+                        !std::isfinite(bsdf->pdf(wo, s->wi)) || !is_finite(bsdf->eval(wo, s->wi));
                 }
             }
         }
