@@ -6,21 +6,26 @@ namespace fsdiff {
 
 namespace {
 
+// Light from a point at p with intensity I (W/sr) towards ref: E = I / r^2.
+LightSample from_point(const vec3& p, const vec3& ref, const Spectrum& intensity) {
+    LightSample s;
+    const vec3 to = p - ref;
+    const float r2 = glm::dot(to, to);
+    if (!(r2 > 0.0f))
+        return s;
+    s.wi = to / std::sqrt(r2);
+    s.li = intensity / r2;
+    s.pdf = 1.0f;
+    s.target = p;
+    s.delta = true;
+    return s;
+}
+
 class PointLight final : public Light {
   public:
     PointLight(const vec3& p, const Spectrum& intensity) : p_(p), intensity_(intensity) {}
     LightSample sample(const vec3& ref, vec2) const override {
-        LightSample s;
-        const vec3 to = p_ - ref;
-        const float r2 = glm::dot(to, to);
-        if (!(r2 > 0.0f))
-            return s;
-        s.wi = to / std::sqrt(r2);
-        s.li = intensity_ / r2;
-        s.pdf = 1.0f;
-        s.target = p_;
-        s.delta = true;
-        return s;
+        return from_point(p_, ref, intensity_);
     }
     float power(float) const override { return 4.0f * kPi * luminance(intensity_); }
     bool is_delta() const override { return true; }
@@ -39,19 +44,11 @@ class SpotLight final : public Light {
           cos_inner_(std::cos(inner)),
           cos_outer_(std::cos(outer)) {}
     LightSample sample(const vec3& ref, vec2) const override {
-        LightSample s;
-        const vec3 to = p_ - ref;
-        const float r2 = glm::dot(to, to);
-        if (!(r2 > 0.0f))
-            return s;
-        s.wi = to / std::sqrt(r2);
-        const float falloff = this->falloff(glm::dot(-s.wi, axis_));
-        if (falloff <= 0.0f)
-            return s;
-        s.li = intensity_ * (falloff / r2);
-        s.pdf = 1.0f;
-        s.target = p_;
-        s.delta = true;
+        LightSample s = from_point(p_, ref, intensity_);
+        const float f = falloff(glm::dot(-s.wi, axis_));
+        if (!(s.pdf > 0.0f && f > 0.0f))
+            return LightSample{};
+        s.li *= f;
         return s;
     }
     float power(float) const override {

@@ -131,7 +131,8 @@ double log_gamma_prefactor(double a, double x) {
     return -x + a * std::log(x) - std::lgamma(a);
 }
 
-// P(a, x) by the series gamma(a, x) = e^-x x^a sum_n x^n / (a (a+1) ... (a+n)).
+// P(a, x) by the series for the lower incomplete gamma function,
+// gamma(a, x) = e^-x x^a sum_{n>=0} x^n / (a (a+1) ... (a+n)).
 double gamma_p_series(double a, double x) {
     double term = 1.0 / a, sum = term;
     for (int n = 1; n < kMaxIterations; ++n) {
@@ -144,9 +145,9 @@ double gamma_p_series(double a, double x) {
     return kNaN;
 }
 
-// Q(a, x) by its continued fraction (modified Lentz),
-// Q = e^-x x^a / Gamma(a) * 1 / (x + 1 - a - 1 (1 - a) / (x + 3 - a - 2 (2 - a) / (x + 5 - a -
-// ...))).
+// Q(a, x) by its continued fraction (modified Lentz):
+//   Q = e^-x x^a / Gamma(a) / (b_0 + c_1 / (b_1 + c_2 / (b_2 + ...))),
+//   b_i = x + 2 i + 1 - a, c_i = -i (i - a).
 double gamma_q_continued_fraction(double a, double x) {
     constexpr double tiny = 1e-300;
     double b = x + 1.0 - a;
@@ -163,7 +164,9 @@ double gamma_q_continued_fraction(double a, double x) {
         d = 1.0 / d;
         const double delta = d * c;
         h *= delta;
-        if (std::abs(delta - 1.0) < 1e-16)
+        // 1e-15, not 1e-16: the spacing of doubles around 1 is 1.1e-16 / 2.2e-16,
+        // so a tighter bound could only be met by delta == 1 exactly.
+        if (std::abs(delta - 1.0) < 1e-15)
             return h * std::exp(log_gamma_prefactor(a, x));
     }
     return kNaN;

@@ -30,6 +30,8 @@ double incomplete_beta_cf(double a, double b, double x, double y) {
                              (std::lgamma(a) + std::lgamma(b) - std::lgamma(a + b)) - std::log(a);
     // I = front / (1 + d1 / (1 + d2 / (1 + ...))) with
     // d_{2m+1} = -(a+m)(a+b+m) x / ((a+2m)(a+2m+1)), d_{2m} = m(b-m) x / ((a+2m-1)(a+2m)).
+    // Modified Lentz for b_0 + a_1 / (b_1 + a_2 / (b_2 + ...)) with b_0 = 0
+    // (hence f starts at kTiny), a_1 = 1, a_{j+1} = d_j, b_j = 1.
     double f = kTiny, c = kTiny, d = 0.0;
     for (int j = 0; j < kMaxIterations; ++j) {
         double num;
