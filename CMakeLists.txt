@@ -122,12 +122,15 @@ if(FSDIFF_BUILD_TESTS)
   catch_discover_tests(fsdiff_tests TEST_SPEC "[stat]" EXTRA_ARGS -w NoTests PROPERTIES LABELS stat)
 
   # A program outside this tree finds the installed library with
-  # find_package(fsdiff) and renders with it (examples/minimal).
+  # find_package(fsdiff) and renders with it (examples/minimal). Not in the
+  # sanitizer build, whose library needs the sanitizer runtime linked in.
+  if(NOT FSDIFF_SANITIZE)
   add_test(NAME package.find_package_and_link
            COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
                    -DBUILD_DIR=${CMAKE_CURRENT_BINARY_DIR} -DGENERATOR=${CMAKE_GENERATOR}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/TestPackage.cmake)
   set_tests_properties(package.find_package_and_link PROPERTIES LABELS unit)
+  endif()
 endif()
 
 # ---------------------------------------------------------------- benchmarks

@@ -13,7 +13,9 @@
 //    components: the discrete reflectance or transmittance divided by the
 //    discrete probability), so the estimator is weight * L(wi).
 //  - Shaders are two-sided unless stated: wo.z < 0 means the ray arrived
-//    from the back side; opaque shaders then mirror the frame.
+//    from the back side; opaque shaders then mirror the frame (flip z).
+//    wo.z == 0 exactly (grazing in the tangent plane): opaque shaders
+//    scatter nothing; the dielectric treats it as arriving from outside.
 // Radiance transport only (camera paths); a dielectric includes the 1/eta^2
 // radiance scaling on refraction.
 #pragma once

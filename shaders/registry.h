@@ -2,9 +2,14 @@
 // this registry is the one place that maps material parameters to them.
 //
 // Mapping from glTF metallic-roughness (docs/SCENE_FORMAT.md, "Materials"):
-//  - transmission > 0            -> smooth dielectric with the material's ior
-//  - else metallic == 0          -> lambert(baseColor)
-//  - else metallic == 1          -> conductor(F0 = baseColor, alpha = roughness^2)
+//  - transmission > 0            -> smooth dielectric with the material's ior,
+//                                   transmission tinted by baseColor (the
+//                                   transmission fraction and roughness are
+//                                   not modelled: it is all glass)
+//  - else metallic == 0          -> lambert(baseColor) (no 4 % specular
+//                                   coat, unlike glTF's reference model)
+//  - else metallic == 1          -> conductor(F0 = baseColor, alpha = roughness^2;
+//                                   roughness <= 0.01 is a perfect mirror)
 //  - else                        -> mix: lambert with weight 1 - metallic,
 //                                   conductor with weight metallic
 #pragma once
@@ -33,7 +38,7 @@ std::unique_ptr<Bsdf> make_conductor(const Spectrum& f0, float alpha);
 /// Smooth interface with relative index of refraction eta (inside/outside),
 /// tinted by `tint` on transmission.
 std::unique_ptr<Bsdf> make_dielectric(float eta, const Spectrum& tint);
-/// weight_b in (0, 1): probability of component b.
+/// weight_b in [0, 1]: probability of component b (fsdiff::Error outside).
 std::unique_ptr<Bsdf> make_mix(std::unique_ptr<Bsdf> a, std::unique_ptr<Bsdf> b, float weight_b);
 
 }  // namespace fsdiff

@@ -11,7 +11,9 @@ struct Frame {
 
     Frame() : s(1, 0, 0), t(0, 1, 0), n(0, 0, 1) {}
     /// Frame around the unit vector n (Duff et al. 2017, "Building an
-    /// orthonormal basis, revisited": continuous except at n.z = -0 vs +0).
+    /// orthonormal basis, revisited"). The tangents jump across the whole
+    /// equator n.z = 0 (s.z changes sign there): fine for isotropic models,
+    /// not for anything that depends on the tangent direction.
     explicit Frame(const vec3& normal) : n(normal) {
         const float sign = std::copysign(1.0f, n.z);
         const float a = -1.0f / (sign + n.z);
