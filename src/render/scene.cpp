@@ -76,9 +76,16 @@ CameraDesc default_camera(const SceneData& scene) {
     cam.aspect = 4.0f / 3.0f;
     const vec3 center = 0.5f * (scene.bounds_min + scene.bounds_max);
     const float radius = std::max(scene.scene_radius(), 1e-3f);
-    // Far enough that the bounding sphere fits the vertical field of view.
+    // From the front (+z) and 30 degrees above, so that floors and other
+    // horizontal surfaces are not seen edge-on; far enough that the bounding
+    // sphere fits the vertical field of view.
     const float distance = radius / std::sin(0.5f * cam.yfov);
-    cam.to_world = glm::translate(mat4(1.0f), center + vec3(0, 0, distance));
+    const float elevation = kPi / 6.0f;
+    const vec3 back(0.0f, std::sin(elevation), std::cos(elevation));  // camera +z axis
+    const vec3 right(1.0f, 0.0f, 0.0f);
+    const vec3 up = glm::cross(back, right);
+    cam.to_world =
+        mat4(vec4(right, 0), vec4(up, 0), vec4(back, 0), vec4(center + distance * back, 1));
     return cam;
 }
 

@@ -50,8 +50,8 @@ struct SceneData {
 /// BVH, and completes the summary. Call once, after all meshes and lights.
 void finalize(SceneData& scene);
 
-/// A camera framing the scene's bounding box from the front (+z side, looking
-/// along -z), used when the file has none.
+/// A camera framing the scene's bounding sphere from the +z side, 30 degrees
+/// above the horizontal, used when the file has none.
 CameraDesc default_camera(const SceneData& scene);
 
 }  // namespace fsdiff::detail

@@ -1,6 +1,9 @@
 #include <catch2/catch.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "fsdiff/error.h"
+#include "fsdiff/render.h"
 #include "fsdiff/scene.h"
 #include "render/scene_data.h"
 #include "tests/support/cli_runner.h"
@@ -90,4 +93,30 @@ TEST_CASE("gltf: errors are input errors naming the file", "[gltf]") {
         CHECK(std::string(e.what()).find(path) == 0);
         CHECK(std::string(e.what()).find('\n') == std::string::npos);
     }
+}
+
+TEST_CASE("gltf: a scene without a camera gets a default one, with a warning", "[gltf]") {
+    // valid_small.gltf without its camera (and without the node that holds it).
+    std::ifstream in(source_path("tests/inputs/valid_small.gltf"));
+    nlohmann::json j = nlohmann::json::parse(in);
+    j.erase("cameras");
+    for (auto& node : j["nodes"])
+        node.erase("camera");
+    const std::string path = test::temp_dir("no_camera") + "/no_camera.gltf";
+    std::ofstream(path) << j.dump();
+    const auto s = load_scene(path);
+    CHECK(s->summary().cameras.empty());
+    bool warned = false;
+    for (const auto& w : s->summary().warnings)
+        warned |= w.find("default camera") != std::string::npos;
+    CHECK(warned);
+    RenderSettings settings;
+    settings.spp = 1;
+    settings.width = settings.height = 16;
+    const Image img = render(*s, settings);
+    // The default camera frames the scene: the lit quad is in view.
+    float brightest = 0;
+    for (float v : img.pixels)
+        brightest = std::max(brightest, v);
+    CHECK(brightest > 0.0f);
 }
