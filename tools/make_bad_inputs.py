@@ -36,7 +36,7 @@ GENERATOR = "fsdiff tools/make_bad_inputs.py"
 # valid_small geometry: floor quad y = 0, x and z in [-1, 1], normal +Y.
 QUAD = [(-1.0, 0.0, 1.0), (1.0, 0.0, 1.0), (1.0, 0.0, -1.0), (-1.0, 0.0, -1.0)]
 QUAD_INDICES = [0, 1, 2, 0, 2, 3]
-SMALL_EXTRAS = {"fsdiff": {"max_depth": 4, "resolution": [64, 64], "spp": 4}}
+SMALL_EXTRAS = {"fsdiff": {"light_units": "radiometric", "max_depth": 4, "resolution": [64, 64], "spp": 4}}
 CAMERA_POSITION = (0.0, 2.0, 2.0)    # pitched 45 deg down, looking at the origin
 LIGHT_POSITION = (0.0, 1.0, 0.0)     # point light, 10 W/sr
 

@@ -68,7 +68,7 @@ SUPPORTED_EXTENSIONS = (
 )
 
 # Keys of scenes[*].extras.fsdiff and their checks.
-SCENE_EXTRAS_KEYS = ("max_depth", "resolution", "spp")
+SCENE_EXTRAS_KEYS = ("light_units", "max_depth", "resolution", "spp")
 
 
 # --------------------------------------------------------------------------
@@ -625,7 +625,7 @@ def build_room() -> GltfBuilder:
                    rotation=quat_axis_angle((1, 0, 0), pitch)),
     ]
     b.add_scene("point_light_room", nodes,
-                extras={"fsdiff": {"max_depth": 6, "resolution": [640, 480], "spp": 64}})
+                extras={"fsdiff": {"light_units": "radiometric", "max_depth": 6, "resolution": [640, 480], "spp": 64}})
     return b
 
 
@@ -871,6 +871,9 @@ def _check_scene_extras(extras, rep: Report, where: str):
                 rep.bad("extras", "%s.extras.fsdiff.%s must be an integer, got %r" % (where, k, v))
             elif v < 1:
                 rep.bad("extras", "%s.extras.fsdiff.%s must be >= 1, got %d" % (where, k, v))
+        elif k == "light_units":
+            if v not in ("photometric", "radiometric"):
+                rep.bad("extras", "%s.extras.fsdiff.light_units must be photometric or radiometric" % where)
         elif k == "resolution":
             if not (isinstance(v, list) and len(v) == 2 and
                     all(isinstance(x, int) and not isinstance(x, bool) and x >= 1 for x in v)):

@@ -29,6 +29,11 @@ const std::set<std::string> kSupportedExtensions = {
     "KHR_lights_punctual", "KHR_materials_transmission", "KHR_materials_ior",
     "KHR_materials_emissive_strength"};
 
+// glTF gives punctual lights in candela (point, spot) and lux (directional).
+// fsdiff renders radiometric quantities; like Blender's exporter it converts
+// with the luminous efficacy of 555 nm light, 683 lm/W.
+constexpr double kLumensPerWatt = 683.0;
+
 // Image data is never needed (textures are not supported); skip decoding.
 bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
                 const unsigned char*, int, void*) {
@@ -81,6 +86,8 @@ class Loader {
     tinygltf::Model model_;
     std::unique_ptr<detail::SceneData> data_;
     int default_material_ = -1;
+    // W per photometric unit of KHR_lights_punctual (docs/SCENE_FORMAT.md).
+    double light_unit_scale_ = 1.0 / kLumensPerWatt;
 };
 
 void Loader::parse() {
@@ -436,7 +443,7 @@ void Loader::add_light(int light_index, const dmat4& world, const std::string& n
         fail(at + ".color", "expected components >= 0");
     if (!(gl.intensity >= 0.0) || !std::isfinite(gl.intensity))
         fail(at + ".intensity", "expected a finite number >= 0");
-    const Spectrum value = color * static_cast<float>(gl.intensity);
+    const Spectrum value = color * static_cast<float>(gl.intensity * light_unit_scale_);
     const vec3 position = vec3(world * glm::dvec4(0, 0, 0, 1));
     // Punctual lights shine down their local -Z axis.
     const vec3 axis = glm::normalize(vec3(world * glm::dvec4(0, 0, -1, 0)));
@@ -497,6 +504,9 @@ void Loader::read_scene_extras(const tinygltf::Scene& scene, int scene_index) {
     }
     if (auto bg = extras.get_vec3("background", 0.0, 1e30))
         data_->background = *bg;
+    const auto units = extras.get_choice("light_units", {"photometric", "radiometric"});
+    if (units.value_or("photometric") == "radiometric")
+        light_unit_scale_ = 1.0;
     extras.reject_unknown_keys();
 }
 

@@ -90,6 +90,21 @@ std::optional<bool> ExtrasReader::get_bool(const std::string& key) {
     return v->Get<bool>();
 }
 
+std::optional<std::string> ExtrasReader::get_choice(const std::string& key,
+                                                    const std::vector<std::string>& choices) {
+    const tinygltf::Value* v = member(key);
+    if (!v)
+        return std::nullopt;
+    std::string expected;
+    for (const auto& c : choices)
+        expected += (expected.empty() ? "\"" : ", \"") + c + "\"";
+    if (v->IsString())
+        for (const auto& c : choices)
+            if (v->Get<std::string>() == c)
+                return c;
+    fail(key, "expected one of " + expected + ", got " + describe(*v));
+}
+
 std::optional<std::vector<int>> ExtrasReader::get_int_array(const std::string& key, std::size_t n,
                                                             int min, int max) {
     const tinygltf::Value* v = member(key);

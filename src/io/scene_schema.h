@@ -26,6 +26,9 @@ class ExtrasReader {
     std::optional<int> get_int(const std::string& key, int min, int max);
     std::optional<double> get_number(const std::string& key, double min, double max);
     std::optional<bool> get_bool(const std::string& key);
+    /// A string that must be one of `choices`.
+    std::optional<std::string> get_choice(const std::string& key,
+                                          const std::vector<std::string>& choices);
     /// An array of `n` integers, each in [min, max].
     std::optional<std::vector<int>> get_int_array(const std::string& key, std::size_t n, int min,
                                                   int max);

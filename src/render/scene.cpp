@@ -1,7 +1,6 @@
 #include "render/scene_data.h"
 
 #include <chrono>
-#include <glm/gtc/matrix_transform.hpp>
 #include <limits>
 
 namespace fsdiff {

@@ -120,3 +120,37 @@ TEST_CASE("gltf: a scene without a camera gets a default one, with a warning", "
         brightest = std::max(brightest, v);
     CHECK(brightest > 0.0f);
 }
+
+TEST_CASE("gltf: files written by Blender's exporter load and render", "[gltf]") {
+    // tests/inputs/exporters/ holds Blender 3.4's own export of a small scene
+    // (tools/export_blender_scene.py): NORMAL and TEXCOORD attributes,
+    // KHR_lights_punctual in photometric units, a glass material.
+    const auto glb = load_scene(source_path("tests/inputs/exporters/blender_scene.glb"));
+    const auto gltf = load_scene(source_path("tests/inputs/exporters/blender_scene.gltf"));
+    // 1942 triangles: the sum of the index counts / 3 in the file.
+    CHECK(glb->summary().triangles == 1942);
+    CHECK(gltf->summary().triangles == 1942);
+    CHECK(glb->summary().point_lights == 1);
+    CHECK(glb->summary().directional_lights == 1);
+    REQUIRE(glb->summary().cameras.size() == 1);
+    // Blender wrote 200 W as 200 * 683 / (4 pi) = 10870.28 cd; fsdiff reads
+    // candela back as W/sr with the same 683 lm/W.
+    bool found = false;
+    for (const auto& l : glb->data().lights) {
+        const LightSample s = l->sample(vec3(1.5f, 3.0f - 1.0f, 1.5f), vec2(0.5f));
+        if (!s.at_infinity && s.pdf > 0) {
+            found = true;
+            CHECK(s.li.x == Approx(10870.28261317645 / 683.0).epsilon(1e-5));
+        }
+    }
+    CHECK(found);
+    RenderSettings settings;
+    settings.spp = 2;
+    settings.width = 32;
+    settings.height = 18;
+    const Image img = render(*glb, settings);
+    double sum = 0;
+    for (float v : img.pixels)
+        sum += static_cast<double>(v);
+    CHECK(sum > 0.0);
+}
