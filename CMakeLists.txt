@@ -38,6 +38,7 @@ set(FSDIFF_CORE_SOURCES
     shaders/mix.cpp
     shaders/registry.cpp
     src/diffraction/edge_wave.cpp
+    src/diffraction/aperture.cpp
 )
 
 # One object library compiled once, packaged as the shared and the static
@@ -102,6 +103,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/unit/image_io_test.cpp
       tests/unit/determinism_test.cpp
       tests/unit/edge_wave_test.cpp
+      tests/unit/aperture_test.cpp
       tests/stat/chi2_support_test.cpp
       tests/stat/shader_chi2_test.cpp
       tests/render/furnace_test.cpp

@@ -1,0 +1,212 @@
+#include "diffraction/aperture.h"
+
+#include <cmath>
+
+namespace fsdiff::diffraction {
+
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+
+// A piece during subdivision: local 3D vertices (relative to p) and, per
+// edge i (v[i] -> v[i+1]), whether it lies on a silhouette edge and the
+// projected length of that whole geometric edge (for the mask).
+struct Piece {
+    std::array<glm::dvec3, 3> v;
+    std::array<bool, 3> silhouette;
+    std::array<double, 3> mask_length;
+};
+
+struct Builder {
+    const Beam& beam;
+    const ApertureSettings& settings;
+    Aperture& out;
+    double radius;  // footprint radius R_f, m
+
+    glm::dvec2 project(const glm::dvec3& x) const {
+        return {glm::dot(out.t, x), glm::dot(out.b, x)};
+    }
+    double depth(const glm::dvec3& x) const { return glm::dot(out.d, x); }
+
+    cdouble amplitude(const glm::dvec3& x) const {
+        const glm::dvec2 q = project(x);
+        const double s = out.sigma;
+        const double mag = std::exp(-glm::dot(q, q) / (4.0 * s * s)) / std::sqrt(kTwoPi * s * s);
+        const double phase = -out.k * depth(x);
+        return mag * cdouble(std::cos(phase), std::sin(phase));
+    }
+
+    // Smallest distance from the origin to the projected triangle.
+    static double distance_to_origin(const std::array<glm::dvec2, 3>& u) {
+        const double s =
+            (u[1].x - u[0].x) * (u[2].y - u[0].y) - (u[2].x - u[0].x) * (u[1].y - u[0].y);
+        bool inside = true;
+        double best = 1e300;
+        for (int i = 0; i < 3; ++i) {
+            const glm::dvec2 a = u[i], b = u[(i + 1) % 3];
+            const double side = a.x * b.y - a.y * b.x;  // (a - 0) x (b - 0)
+            if (side * s < 0.0)
+                inside = false;
+            const glm::dvec2 ab = b - a;
+            const double len2 = glm::dot(ab, ab);
+            const double t = len2 > 0.0 ? std::clamp(-glm::dot(a, ab) / len2, 0.0, 1.0) : 0.0;
+            best = std::min(best, glm::length(a + t * ab));
+        }
+        return inside ? 0.0 : best;
+    }
+
+    void add(const Piece& piece, int depth_left) {
+        std::array<glm::dvec2, 3> u;
+        for (int i = 0; i < 3; ++i)
+            u[i] = project(piece.v[i]);
+        if (distance_to_origin(u) > radius)
+            return;  // outside the footprint: weight < exp(-R_f^2/(4 sigma^2))
+        double longest = 0.0, steepest = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            longest = std::max(longest, glm::length(u[(i + 1) % 3] - u[i]));
+            steepest = std::max(steepest,
+                                out.k * std::abs(depth(piece.v[(i + 1) % 3]) - depth(piece.v[i])));
+        }
+        const bool too_long = longest > settings.max_edge_over_sigma * out.sigma;
+        const bool too_steep = steepest > settings.max_phase_step;
+        if ((too_long || too_steep) && depth_left > 0) {
+            split(piece, depth_left - 1);
+            return;
+        }
+        emit(piece, u);
+    }
+
+    void split(const Piece& p, int depth_left) {
+        const glm::dvec3 m01 = 0.5 * (p.v[0] + p.v[1]), m12 = 0.5 * (p.v[1] + p.v[2]),
+                         m20 = 0.5 * (p.v[2] + p.v[0]);
+        // Outer halves keep their edge's flags; edges inside the parent are interior.
+        add({{p.v[0], m01, m20},
+             {p.silhouette[0], false, p.silhouette[2]},
+             {p.mask_length[0], 0, p.mask_length[2]}},
+            depth_left);
+        add({{m01, p.v[1], m12},
+             {p.silhouette[0], p.silhouette[1], false},
+             {p.mask_length[0], p.mask_length[1], 0}},
+            depth_left);
+        add({{m20, m12, p.v[2]},
+             {false, p.silhouette[1], p.silhouette[2]},
+             {0, p.mask_length[1], p.mask_length[2]}},
+            depth_left);
+        add({{m01, m12, m20}, {false, false, false}, {0, 0, 0}}, depth_left);
+    }
+
+    void emit(const Piece& piece, const std::array<glm::dvec2, 3>& u) {
+        ProjectedTriangle tri;
+        tri.u = u;
+        for (int i = 0; i < 3; ++i)
+            tri.phi[i] = amplitude(piece.v[i]);
+        const double signed_area =
+            0.5 * ((u[1].x - u[0].x) * (u[2].y - u[0].y) - (u[2].x - u[0].x) * (u[1].y - u[0].y));
+        tri.area = std::abs(signed_area);
+        if (!(tri.area > 0.0))
+            return;  // seen edge-on: covers nothing
+        out.triangles.push_back(tri);
+        for (int i = 0; i < 3; ++i) {
+            if (!piece.silhouette[i])
+                continue;
+            // Counter-clockwise in (t, b) puts the outward normal (e_y, -e_x)
+            // on the right of e; a clockwise piece is walked backwards.
+            const int from = signed_area > 0.0 ? i : (i + 1) % 3;
+            const int to = signed_area > 0.0 ? (i + 1) % 3 : i;
+            EdgePiece e;
+            e.e = u[to] - u[from];
+            if (!(glm::length(e.e) > 0.0))
+                continue;  // end-on: carries nothing
+            e.v = 0.5 * (u[from] + u[to]);
+            e.a = tri.phi[from];
+            e.b = tri.phi[to];
+            e.mask_length = std::max(piece.mask_length[i], glm::length(e.e));
+            out.edges.push_back(e);
+        }
+    }
+};
+
+bool finite(const glm::dvec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+}  // namespace
+
+void beam_frame(const glm::dvec3& d, glm::dvec3& t, glm::dvec3& b) {
+    // Duff et al. 2017 (as core/frame.h), in double.
+    const double sign = std::copysign(1.0, d.z);
+    const double a = -1.0 / (sign + d.z);
+    const double c = d.x * d.y * a;
+    t = glm::dvec3(1.0 + sign * d.x * d.x * a, sign * c, -sign * d.x);
+    b = glm::dvec3(c, sign + d.y * d.y * a, -d.y);
+}
+
+Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const Beam& beam,
+                        const ApertureSettings& settings) {
+    Aperture out;
+    out.d = glm::normalize(beam.d);
+    beam_frame(out.d, out.t, out.b);
+    out.k = beam.k();
+    out.sigma = beam.sigma_m;
+    Builder builder{beam, settings, out, settings.footprint_sigmas * beam.sigma_m};
+    for (const FootprintTriangle& tri : triangles) {
+        Piece piece;
+        bool ok = true;
+        for (int i = 0; i < 3; ++i) {
+            piece.v[i] = tri.v[i] - beam.p;  // local coordinates first
+            ok = ok && finite(piece.v[i]);
+        }
+        const glm::dvec3 n = glm::cross(piece.v[1] - piece.v[0], piece.v[2] - piece.v[0]);
+        if (!ok || !(glm::dot(n, n) > 0.0) || !(glm::dot(n, out.d) < 0.0))
+            continue;  // degenerate or back face
+        for (int i = 0; i < 3; ++i) {
+            const auto& nn = tri.neighbour_normal[i];
+            // Silhouette: no neighbour, or the neighbour faces away from the beam.
+            piece.silhouette[i] = !nn || !(glm::dot(*nn, out.d) < 0.0);
+            piece.mask_length[i] =
+                glm::length(builder.project(piece.v[(i + 1) % 3]) - builder.project(piece.v[i]));
+        }
+        // The depth cap bounds work per footprint, not per triangle: a triangle
+        // much larger than the footprint first gets the splits that bring it
+        // down to the footprint's size (pieces outside are dropped at once).
+        double longest = 0.0;
+        for (int i = 0; i < 3; ++i)
+            longest = std::max(longest, piece.mask_length[i]);
+        const int to_footprint =
+            longest > 2.0 * builder.radius
+                ? static_cast<int>(std::ceil(std::log2(longest / (2.0 * builder.radius))))
+                : 0;
+        builder.add(piece, settings.max_subdivision_depth + std::min(to_footprint, 40));
+    }
+    if (out.edges.empty()) {
+        out.triangles.clear();
+        return out;
+    }
+    for (const ProjectedTriangle& t : out.triangles) {
+        // int |phi_PL|^2 = |S|/6 Re sum_{j<=l} phi_j conj(phi_l) (S2.32);
+        // int phi_PL = |S|/3 sum_j phi_j.
+        double p = 0.0;
+        for (int j = 0; j < 3; ++j)
+            for (int l = j; l < 3; ++l)
+                p += (t.phi[j] * std::conj(t.phi[l])).real();
+        out.power += t.area / 6.0 * p;
+        out.psi0 += t.area / 3.0 * (t.phi[0] + t.phi[1] + t.phi[2]);
+    }
+    out.psi0 *= out.k / kTwoPi;
+    return out;
+}
+
+cdouble lobe_field(const Aperture& aperture, glm::dvec2 xi) {
+    cdouble sum = 0.0;
+    for (const EdgePiece& e : aperture.edges)
+        sum += edge_wave(e, xi, aperture.k);
+    return sum;
+}
+
+double lobe_density_xi(const Aperture& aperture, glm::dvec2 xi) {
+    if (aperture.empty() || !(aperture.power > 0.0) || !(glm::dot(xi, xi) < 1.0))
+        return 0.0;
+    return std::norm(lobe_field(aperture, xi)) / aperture.power;
+}
+
+}  // namespace fsdiff::diffraction

@@ -1,0 +1,95 @@
+// The aperture of one interaction: the obstacle inside a Gaussian beam's
+// footprint, projected on the plane orthogonal to the beam, cut into pieces
+// small enough for the piecewise-linear approximation, with the silhouette
+// edges that carry the diffracted field (ALGORITHM.md section 3).
+//
+// Pure geometry and arithmetic: no Embree, no scene. Input triangles are in
+// world coordinates (m) and are moved to coordinates local to the beam point
+// p before anything else, so no phase is ever formed from world positions.
+//
+// Frame: (t, b, d) right-handed, d the beam direction (the direction the
+// arriving path segment travels). A point x projects to
+// q = (t.(x-p), b.(x-p)) with depth z = d.(x-p), metres.
+// Beam amplitude (unit power): phi(q) = exp(-|q|^2 / (4 sigma^2)) / sqrt(2 pi sigma^2), m^-1.
+// Vertex amplitudes include the depth phase: phi(u) exp(-i k z(u)) (S1.13).
+// Unlike the paper's reference code we do not also attenuate by
+// exp(-z^2/(4 sigma^2)): the beam's profile does not change over the
+// obstacle's depth in the model of S1, and the depth already enters as phase.
+#pragma once
+
+#include <array>
+#include <complex>
+#include <optional>
+#include <vector>
+
+#include "diffraction/edge_wave.h"
+
+namespace fsdiff::diffraction {
+
+/// One triangle of the footprint with what the silhouette test needs to know
+/// about its three neighbours. Edge i runs from v[i] to v[(i + 1) % 3].
+struct FootprintTriangle {
+    std::array<glm::dvec3, 3> v;  ///< world positions, m; CCW = front (normal (v1-v0) x (v2-v0))
+    /// Geometric normal (any length) of the face across edge i; empty for a
+    /// boundary edge. Non-manifold edges (three or more faces) are passed
+    /// as boundary edges: each face then diffracts on its own (docs/DIFFRACTION.md).
+    std::array<std::optional<glm::dvec3>, 3> neighbour_normal;
+};
+
+struct Beam {
+    glm::dvec3 p{0.0};            ///< interaction point, world, m
+    glm::dvec3 d{0.0, 0.0, 1.0};  ///< unit direction of travel
+    double wavelength_m = 500e-9;
+    double sigma_m = 25 * 500e-9;  ///< std. dev. of the intensity profile, m
+    double k() const { return 6.283185307179586476925286766559 / wavelength_m; }
+};
+
+struct ApertureSettings {
+    double footprint_sigmas = 3.0;     ///< R_f / sigma
+    double max_edge_over_sigma = 1.0;  ///< PLA: projected edges at most this many sigma
+    /// Largest depth-phase step k |dz| along an edge of a piece, rad: linear
+    /// interpolation of exp(-i k z) is poor beyond ~1 rad (docs/DIFFRACTION.md).
+    double max_phase_step = 1.0;
+    /// Splits (each into 4) allowed once a piece is no larger than the
+    /// footprint; a larger triangle first gets the splits that bring it
+    /// down to that size, pieces outside the footprint being dropped.
+    int max_subdivision_depth = 5;
+};
+
+/// A projected (sub)triangle: vertices in the aperture plane and amplitudes.
+struct ProjectedTriangle {
+    std::array<glm::dvec2, 3> u;
+    std::array<cdouble, 3> phi;  ///< phi(u) exp(-i k z(u)), m^-1
+    double area = 0;             ///< |S|, m^2
+};
+
+struct Aperture {
+    glm::dvec3 t{1, 0, 0}, b{0, 1, 0}, d{0, 0, 1};  ///< the frame, world vectors
+    double k = 0, sigma = 0;
+    std::vector<ProjectedTriangle> triangles;  ///< kept pieces of front faces
+    std::vector<EdgePiece> edges;              ///< silhouette pieces, oriented outwards
+    /// Power the obstacle intercepts under the PLA, P_A = sum_t int |phi_PL|^2 (S2.32); unit-power
+    /// beam.
+    double power = 0;
+    /// psi(0) = (k / 2 pi) sum_t int phi_PL (B.2), m^-1 * m^2 * m^-1 = dimensionless.
+    cdouble psi0 = 0;
+    bool empty() const { return edges.empty(); }
+};
+
+/// Builds the aperture of the obstacle `triangles` for `beam`. Degenerate
+/// (zero-area, non-finite) triangles are skipped; pieces wholly outside the
+/// footprint radius contribute nothing. Empty when no silhouette edge lies
+/// in the footprint.
+Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const Beam& beam,
+                        const ApertureSettings& settings = {});
+
+/// The orthonormal frame (t, b) for beam direction d (continuous away from d.z = 0).
+void beam_frame(const glm::dvec3& d, glm::dvec3& t, glm::dvec3& b);
+
+/// psi_hat(xi) = sum_j psi_hat_j(xi): the diffracted field without its 0th order.
+cdouble lobe_field(const Aperture& aperture, glm::dvec2 xi);
+/// g_xi(xi) = |psi_hat(xi)|^2 / P_A per unit xi-area; 0 for |xi| >= 1 (evanescent) and for an empty
+/// aperture.
+double lobe_density_xi(const Aperture& aperture, glm::dvec2 xi);
+
+}  // namespace fsdiff::diffraction

@@ -1,0 +1,171 @@
+// Aperture construction (src/diffraction/aperture.h): culling, silhouettes,
+// orientation, powers, and invariance under moving the whole scene.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "diffraction/aperture.h"
+
+using namespace fsdiff;
+using namespace fsdiff::diffraction;
+
+namespace {
+
+constexpr double kLambda = 500e-9;
+constexpr double kSigma = 25 * kLambda;
+
+// A rectangle [x0, x1] x [y0, y1] in the plane z = z0 of the frame of
+// beam direction +z, facing the beam (normal -z), as two triangles whose
+// shared diagonal is interior.
+std::vector<FootprintTriangle> plate(double x0, double x1, double y0, double y1,
+                                     const glm::dvec3& offset = glm::dvec3(0.0)) {
+    const glm::dvec3 a = offset + glm::dvec3(x0, y0, 0), b = offset + glm::dvec3(x1, y0, 0),
+                     c = offset + glm::dvec3(x1, y1, 0), d = offset + glm::dvec3(x0, y1, 0);
+    const glm::dvec3 n(0, 0, -1);
+    // Clockwise seen from +z (the beam's side): normal -z, facing the beam.
+    FootprintTriangle t1{{a, d, c}, {std::nullopt, std::nullopt, n}};  // edge c->a is the diagonal
+    FootprintTriangle t2{{a, c, b}, {n, std::nullopt, std::nullopt}};  // edge a->c is the diagonal
+    return {t1, t2};
+}
+
+Beam beam_at(const glm::dvec3& p = glm::dvec3(0.0)) {
+    Beam beam;
+    beam.p = p;
+    beam.d = glm::dvec3(0, 0, 1);
+    beam.wavelength_m = kLambda;
+    beam.sigma_m = kSigma;
+    return beam;
+}
+
+}  // namespace
+
+TEST_CASE("aperture: a plate covering the whole footprint has no lobe", "[diffraction]") {
+    const Aperture ap =
+        build_aperture(plate(-5 * kSigma, 5 * kSigma, -5 * kSigma, 5 * kSigma), beam_at());
+    CHECK(ap.empty());
+    CHECK(ap.power == 0.0);
+    // Nothing in the footprint at all: also empty.
+    CHECK(build_aperture(plate(10 * kSigma, 12 * kSigma, 0, kSigma), beam_at()).empty());
+    CHECK(lobe_density_xi(ap, glm::dvec2(0.1, 0.0)) == 0.0);
+}
+
+TEST_CASE("aperture: half plane through the beam centre", "[diffraction]") {
+    const Aperture ap = build_aperture(plate(0.0, 6 * kSigma, -6 * kSigma, 6 * kSigma), beam_at());
+    REQUIRE_FALSE(ap.empty());
+    // Only the edge x = 0 lies in the footprint; every piece of it has
+    // outward normal -x and carries the mask of the whole (projected) edge.
+    for (const EdgePiece& e : ap.edges) {
+        CHECK(std::abs(e.v.x) < 1e-15);
+        const glm::dvec2 m(e.e.y, -e.e.x);
+        CHECK(m.x < 0.0);
+        CHECK(e.mask_length == Approx(12 * kSigma));
+        CHECK(glm::length(e.e) <= kSigma * (1 + 1e-12));
+    }
+    // Half the beam's power, less what lies beyond the footprint (pieces
+    // wholly outside R_f = 3 sigma are dropped; |phi|^2 beyond it holds
+    // e^-4.5 of the power), less the PLA's error (~3 % at edges <= sigma).
+    CHECK(ap.power < 0.5);
+    CHECK(ap.power > 0.5 * (1 - std::exp(-4.5)) - 0.03);
+    // psi(0) = (k / 2 pi) int_{x > 0} phi: the Gaussian phi (variance 2 sigma^2)
+    // integrates to 2 sqrt(2 pi sigma^2) over the plane; half of it here,
+    // less the part beyond the footprint (up to e^-9/4 of it).
+    const double full =
+        (2 * M_PI / kLambda) / (2 * M_PI) * std::sqrt(2 * M_PI * kSigma * kSigma) * 2;
+    CHECK(ap.psi0.real() < 0.5 * full * 1.03);
+    CHECK(ap.psi0.real() > 0.5 * full * (1 - std::exp(-2.25)) * 0.97);
+    CHECK(std::abs(ap.psi0.imag()) < 1e-9 * ap.psi0.real());
+}
+
+TEST_CASE("aperture: the lobe does not depend on where the scene is, or how triangles are listed",
+          "[diffraction]") {
+    const double x0 = 0.3 * kSigma, x1 = 1.7 * kSigma, y0 = -0.6 * kSigma, y1 = 0.7 * kSigma;
+    const Aperture here = build_aperture(plate(x0, x1, y0, y1), beam_at());
+    const glm::dvec3 far(1e4, -2e4, 3e3);
+    const Aperture there = build_aperture(plate(x0, x1, y0, y1, far), beam_at(far));
+    // The same plate with its triangles' vertices rotated and the list reversed.
+    auto shuffled = plate(x0, x1, y0, y1);
+    std::reverse(shuffled.begin(), shuffled.end());
+    for (auto& t : shuffled) {
+        std::rotate(t.v.begin(), t.v.begin() + 1, t.v.end());
+        std::rotate(t.neighbour_normal.begin(), t.neighbour_normal.begin() + 1,
+                    t.neighbour_normal.end());
+    }
+    const Aperture other = build_aperture(shuffled, beam_at());
+    REQUIRE_FALSE(here.empty());
+    // Coordinates near 1e4 m round to ~2e-12 m, 1.5e-7 of sigma.
+    CHECK(there.power == Approx(here.power).epsilon(1e-6));
+    CHECK(other.power == Approx(here.power).epsilon(1e-12));
+    for (double xx : {-0.05, -0.004, 0.0, 0.01, 0.2})
+        for (double xy : {-0.1, 0.003, 0.07}) {
+            const glm::dvec2 xi(xx, xy);
+            const double g = lobe_density_xi(here, xi);
+            INFO("xi " << xx << ", " << xy);
+            REQUIRE(std::isfinite(g));
+            // 1e4 m in double leaves ~2e-12 m of rounding: a phase error of ~3e-5 rad.
+            CHECK(lobe_density_xi(there, xi) == Approx(g).epsilon(1e-4).margin(1e-12));
+            CHECK(lobe_density_xi(other, xi) == Approx(g).epsilon(1e-10).margin(1e-15));
+        }
+}
+
+TEST_CASE("aperture: back faces, degenerate and non-finite triangles are ignored",
+          "[diffraction]") {
+    auto tris = plate(0.2 * kSigma, 1.2 * kSigma, -0.5 * kSigma, 0.5 * kSigma);
+    const Aperture base = build_aperture(tris, beam_at());
+    auto more = tris;
+    FootprintTriangle back = tris[0];
+    std::swap(back.v[1], back.v[2]);  // reversed winding: faces away from the beam
+    more.push_back(back);
+    FootprintTriangle flat{{glm::dvec3(0), glm::dvec3(kSigma, 0, 0), glm::dvec3(2 * kSigma, 0, 0)},
+                           {}};
+    more.push_back(flat);
+    FootprintTriangle bad{{glm::dvec3(0), glm::dvec3(NAN, 0, 0), glm::dvec3(0, kSigma, 0)}, {}};
+    more.push_back(bad);
+    const Aperture with = build_aperture(more, beam_at());
+    CHECK(with.edges.size() == base.edges.size());
+    CHECK(with.power == Approx(base.power).epsilon(1e-14));
+}
+
+TEST_CASE("aperture: power and psi(0) closed forms against quadrature", "[diffraction]") {
+    // An offset rectangle. (1) The closed forms S2.32 and B.2 equal the
+    // integrals of |phi_PL|^2 and phi_PL over the pieces, by quadrature in
+    // barycentric coordinates. (2) As the pieces shrink, the PLA converges
+    // to the exact beam: quadrature of phi itself over the rectangle.
+    const double x0 = 0.3 * kSigma, x1 = 1.7 * kSigma, y0 = -0.6 * kSigma, y1 = 0.7 * kSigma;
+    double exact_power = 0, exact_integral = 0;
+    const int n = 400;
+    const double dx = (x1 - x0) / n, dy = (y1 - y0) / n;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            const double x = x0 + (i + 0.5) * dx, y = y0 + (j + 0.5) * dy;
+            const double phi = std::exp(-(x * x + y * y) / (4 * kSigma * kSigma)) /
+                               std::sqrt(2 * M_PI * kSigma * kSigma);
+            exact_power += phi * phi * dx * dy;
+            exact_integral += phi * dx * dy;
+        }
+    double previous_error = 1.0;
+    for (double max_edge : {1.0, 0.5, 0.25, 0.125}) {
+        ApertureSettings settings;
+        settings.max_edge_over_sigma = max_edge;
+        const Aperture ap = build_aperture(plate(x0, x1, y0, y1), beam_at(), settings);
+        double pl_power = 0;
+        cdouble pl_integral = 0;
+        const int m = 60;  // midpoint rule on the barycentric square (Duffy), per piece
+        for (const ProjectedTriangle& t : ap.triangles)
+            for (int i = 0; i < m; ++i)
+                for (int j = 0; j < m; ++j) {
+                    const double u = (i + 0.5) / m, w = (j + 0.5) / m;
+                    const double b1 = u * (1 - w), b2 = u * w, b0 = 1 - b1 - b2;
+                    const cdouble phi = b0 * t.phi[0] + b1 * t.phi[1] + b2 * t.phi[2];
+                    const double jac = 2 * t.area * u / (m * m);
+                    pl_power += std::norm(phi) * jac;
+                    pl_integral += phi * jac;
+                }
+        INFO("max edge " << max_edge << " sigma: " << ap.triangles.size() << " pieces");
+        CHECK(ap.power == Approx(pl_power).epsilon(1e-3));  // midpoint rule error ~1/m^2
+        CHECK(std::abs(ap.psi0 - ap.k / (2 * M_PI) * pl_integral) < 1e-3 * std::abs(ap.psi0));
+        const double error = std::abs(ap.power - exact_power) / exact_power;
+        INFO("PLA power error " << error);
+        CHECK(error < previous_error);  // converges with subdivision
+        previous_error = error;
+    }
+    CHECK(previous_error < 0.005);
+}
