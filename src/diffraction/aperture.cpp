@@ -182,7 +182,10 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
         out.triangles.clear();
         return out;
     }
+    cdouble integral = 0.0;  // sum_t int phi_PL, m
     for (const ProjectedTriangle& t : out.triangles) {
+        // Integrals of barycentric monomials over a triangle of area |S|:
+        // int g1^a g2^b g3^c = 2 |S| a! b! c! / (a + b + c + 2)!.
         // int |phi_PL|^2 = |S|/6 Re sum_{j<=l} phi_j conj(phi_l) (S2.32);
         // int phi_PL = |S|/3 sum_j phi_j.
         double p = 0.0;
@@ -190,9 +193,26 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
             for (int l = j; l < 3; ++l)
                 p += (t.phi[j] * std::conj(t.phi[l])).real();
         out.power += t.area / 6.0 * p;
-        out.psi0 += t.area / 3.0 * (t.phi[0] + t.phi[1] + t.phi[2]);
+        integral += t.area / 3.0 * (t.phi[0] + t.phi[1] + t.phi[2]);
+        // int q q^T phi_PL = sum_{i,j,l} u_i u_j^T phi_l int g_i g_j g_l, with
+        // int g_i^3 = |S|/10, int g_i^2 g_l = |S|/30, int g1 g2 g3 = |S|/60.
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                for (int l = 0; l < 3; ++l) {
+                    const int distinct = 1 + (j != i) + (l != i && l != j);
+                    const double w = distinct == 1 ? 0.1 : distinct == 2 ? 1.0 / 30.0 : 1.0 / 60.0;
+                    const cdouble c = t.area * w * t.phi[l];
+                    out.second_moment[0] += c * (t.u[i].x * t.u[j].x);
+                    out.second_moment[1] += c * (t.u[i].x * t.u[j].y);
+                    out.second_moment[2] += c * (t.u[i].y * t.u[j].x);
+                    out.second_moment[3] += c * (t.u[i].y * t.u[j].y);
+                }
     }
-    out.psi0 *= out.k / kTwoPi;
+    out.psi0 = out.k / kTwoPi * integral;
+    if (std::abs(integral) > 0.0)
+        for (int i = 0; i < 4; ++i)
+            out.inverse_peak_covariance[i] =
+                2.0 * out.k * out.k * (out.second_moment[i] / integral).real();
     return out;
 }
 

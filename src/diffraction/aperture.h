@@ -73,6 +73,11 @@ struct Aperture {
     double power = 0;
     /// psi(0) = (k / 2 pi) sum_t int phi_PL (B.2), m^-1 * m^2 * m^-1 = dimensionless.
     cdouble psi0 = 0;
+    /// Second moment M = sum_t int q q^T phi_PL d^2q (m^3), row-major [xx, xy, yx, yy].
+    std::array<cdouble, 4> second_moment{};
+    /// Inverse covariance of the 0th-order peak, Sigma0^-1 = 2 k^2 Re(M / int phi_PL)
+    /// (B.3, B.4 with grad psi(0) ~ 0), row-major, dimensionless (xi is).
+    std::array<double, 4> inverse_peak_covariance{};
     bool empty() const { return edges.empty(); }
 };
 

@@ -109,12 +109,27 @@ struct Piece {
     glm::dvec2 a, b, c;
 };
 
-// Calls integrate(piece) for the pieces of triangle abc: split into four
-// similar triangles (edge midpoints) while the diameter exceeds h_max,
-// dropping pieces wholly beyond clip_radius. Sets clipped when it drops one.
+// Calls integrate(piece) for the pieces of triangle abc. Coarse stage:
+// split into four similar triangles (edge midpoints) while the diameter
+// exceeds split_size, dropping pieces wholly beyond clip_radius (this keeps
+// triangles much larger than the beam cheap). Fine stage: cut each remaining
+// piece uniformly into m^2 similar triangles, m = ceil(diameter / h_max), so
+// the pieces are no smaller than needed. Sets clipped when a piece is dropped.
 template <typename F>
-void for_each_piece(const Piece& root, double h_max, double clip_radius, std::size_t max_pieces,
-                    std::size_t& pieces, bool& clipped, F&& integrate) {
+void for_each_piece(const Piece& root, double split_size, double h_max, double clip_radius,
+                    std::size_t max_pieces, std::size_t& pieces, bool& clipped, F&& integrate) {
+    auto visit = [&](const Piece& pc) {
+        if (origin_triangle_distance(pc.a, pc.b, pc.c) > clip_radius) {
+            clipped = true;
+            return;
+        }
+        if (++pieces > max_pieces) {
+            throw std::runtime_error("fraunhofer_reference: more than " +
+                                     std::to_string(max_pieces) +
+                                     " quadrature pieces; raise QuadratureOptions::max_pieces");
+        }
+        integrate(pc);
+    };
     std::vector<Piece> stack{root};
     while (!stack.empty()) {
         const Piece pc = stack.back();
@@ -123,7 +138,8 @@ void for_each_piece(const Piece& root, double h_max, double clip_radius, std::si
             clipped = true;
             continue;
         }
-        if (diameter(pc.a, pc.b, pc.c) > h_max) {
+        const double diam = diameter(pc.a, pc.b, pc.c);
+        if (diam > split_size) {
             const glm::dvec2 ab = 0.5 * (pc.a + pc.b);
             const glm::dvec2 bc = 0.5 * (pc.b + pc.c);
             const glm::dvec2 ca = 0.5 * (pc.c + pc.a);
@@ -133,12 +149,29 @@ void for_each_piece(const Piece& root, double h_max, double clip_radius, std::si
             stack.push_back({bc, ca, ab});
             continue;
         }
-        if (++pieces > max_pieces) {
-            throw std::runtime_error("fraunhofer_reference: more than " +
-                                     std::to_string(max_pieces) +
-                                     " quadrature pieces; raise QuadratureOptions::max_pieces");
+        const double m_real = std::ceil(diam / h_max);
+        if (!(m_real * m_real <= static_cast<double>(max_pieces))) {
+            throw std::runtime_error("fraunhofer_reference: a triangle needs more than " +
+                                     std::to_string(max_pieces) + " quadrature pieces");
         }
-        integrate(pc);
+        const int m = std::max(1, static_cast<int>(m_real));
+        if (m == 1) {
+            visit(pc);
+            continue;
+        }
+        const glm::dvec2 eb = (pc.b - pc.a) / static_cast<double>(m);
+        const glm::dvec2 ec = (pc.c - pc.a) / static_cast<double>(m);
+        auto node = [&](int i, int j) {
+            return pc.a + static_cast<double>(i) * eb + static_cast<double>(j) * ec;
+        };
+        for (int i = 0; i < m; ++i) {
+            for (int j = 0; i + j < m; ++j) {
+                visit({node(i, j), node(i + 1, j), node(i, j + 1)});
+                if (i + j + 2 <= m) {
+                    visit({node(i + 1, j), node(i + 1, j + 1), node(i, j + 1)});
+                }
+            }
+        }
     }
 }
 
@@ -341,8 +374,9 @@ PsiEstimate psi_with_error(const ReferenceAperture& ap, const glm::dvec2& xi,
             }
             return s;
         };
-        for_each_piece({tri.q[0], tri.q[1], tri.q[2]}, h_max, clip_radius, options.max_pieces,
-                       result.pieces, clipped, [&](const Piece& pc) {
+        for_each_piece({tri.q[0], tri.q[1], tri.q[2]}, options.max_piece_sigmas * sigma, h_max,
+                       clip_radius, options.max_pieces, result.pieces, clipped,
+                       [&](const Piece& pc) {
                            sum_fine += rule_sum(pc, fine, &sum_abs);
                            sum_coarse += rule_sum(pc, coarse, nullptr);
                        });
@@ -377,8 +411,8 @@ double power(const ReferenceAperture& ap, const QuadratureOptions& options) {
     std::size_t pieces = 0;
     bool clipped = false;
     for (const ProjectedTriangle& tri : ap.triangles) {
-        for_each_piece({tri.q[0], tri.q[1], tri.q[2]}, options.max_piece_sigmas * sigma,
-                       options.clip_radius_sigmas * sigma, options.max_pieces, pieces, clipped,
+        const double h = options.max_piece_sigmas * sigma;
+        for_each_piece({tri.q[0], tri.q[1], tri.q[2]}, h, h, options.clip_radius_sigmas * sigma, options.max_pieces, pieces, clipped,
                        [&](const Piece& pc) {
                            const glm::dvec2 ba = pc.b - pc.a;
                            const glm::dvec2 cb = pc.c - pc.b;

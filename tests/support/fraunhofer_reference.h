@@ -95,10 +95,10 @@ ReferenceAperture make_reference_aperture(const std::vector<ReferenceTriangle>& 
 /// plane, (k / 2 pi) 2 sqrt(2 pi) sigma, i.e. exp(-25) = 1.4e-11 of it at
 /// the default R = 10 sigma (exp(-R^2 / (2 sigma^2)) = 2e-22 of the power).
 struct QuadratureOptions {
-    int order = 20;                ///< Gauss-Legendre points per direction, 2..64
-    int coarse_order = 14;         ///< for the error estimate, 1..order-1
-    double max_phase_rad = 12.0;   ///< max |K| h per piece
-    double max_piece_sigmas = 1.0; ///< max h / sigma per piece
+    int order = 32;                 ///< Gauss-Legendre points per direction, 2..64
+    int coarse_order = 24;          ///< for the error estimate, 1..order-1
+    double max_phase_rad = 40.0;    ///< max |K| h per piece (rad)
+    double max_piece_sigmas = 2.0;  ///< max h / sigma per piece
     double clip_radius_sigmas = 10.0;
     std::size_t max_pieces = std::size_t(1) << 22;  ///< per call; exceeded -> std::runtime_error
 };

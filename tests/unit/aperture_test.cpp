@@ -169,3 +169,77 @@ TEST_CASE("aperture: power and psi(0) closed forms against quadrature", "[diffra
     }
     CHECK(previous_error < 0.005);
 }
+
+namespace {
+// (k / 2 pi) int phi_PL exp(-i k xi.q) over the aperture's pieces, by
+// quadrature on the Duffy-collapsed square: the PLA field itself, with
+// nothing dropped.
+cdouble pla_field(const Aperture& ap, glm::dvec2 xi, int m = 40) {
+    cdouble sum = 0;
+    for (const ProjectedTriangle& t : ap.triangles)
+        for (int i = 0; i < m; ++i)
+            for (int j = 0; j < m; ++j) {
+                const double u = (i + 0.5) / m, w = (j + 0.5) / m;
+                const double b1 = u * (1 - w), b2 = u * w, b0 = 1 - b1 - b2;
+                const glm::dvec2 q = b0 * t.u[0] + b1 * t.u[1] + b2 * t.u[2];
+                const cdouble phi = b0 * t.phi[0] + b1 * t.phi[1] + b2 * t.phi[2];
+                const double phase = -ap.k * glm::dot(xi, q);
+                sum += phi * cdouble(std::cos(phase), std::sin(phase)) * (2 * t.area * u / (m * m));
+            }
+    return ap.k / (2 * M_PI) * sum;
+}
+}  // namespace
+
+TEST_CASE("aperture: second moment and the 0th-order peak's curvature", "[diffraction]") {
+    SECTION("M against quadrature, offset rectangle with a depth phase") {
+        // Tilt the plate slightly so amplitudes are complex.
+        auto tris = plate(0.3 * kSigma, 1.7 * kSigma, -0.6 * kSigma, 0.7 * kSigma);
+        for (auto& t : tris)
+            for (auto& v : t.v)
+                v.z += 0.004 * v.y;
+        const Aperture ap = build_aperture(tris, beam_at());
+        std::array<cdouble, 4> m{};
+        const int n = 60;
+        for (const ProjectedTriangle& t : ap.triangles)
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j) {
+                    const double u = (i + 0.5) / n, w = (j + 0.5) / n;
+                    const double b1 = u * (1 - w), b2 = u * w, b0 = 1 - b1 - b2;
+                    const glm::dvec2 q = b0 * t.u[0] + b1 * t.u[1] + b2 * t.u[2];
+                    const cdouble phi = (b0 * t.phi[0] + b1 * t.phi[1] + b2 * t.phi[2]) *
+                                        (2 * t.area * u / (n * n));
+                    m[0] += phi * (q.x * q.x);
+                    m[1] += phi * (q.x * q.y);
+                    m[2] += phi * (q.y * q.x);
+                    m[3] += phi * (q.y * q.y);
+                }
+        for (int i = 0; i < 4; ++i) {
+            INFO("component " << i);
+            CHECK(std::abs(ap.second_moment[i] - m[i]) < 1e-3 * std::abs(m[0]));
+        }
+    }
+    SECTION("Sigma0^-1 against the numerical Hessian of |psi|^2 at 0, centred square") {
+        // Centred, real amplitudes, point-symmetric: grad psi(0) = 0, so B.3's
+        // approximation is exact.
+        const Aperture ap = build_aperture(
+            plate(-0.8 * kSigma, 0.8 * kSigma, -0.8 * kSigma, 0.8 * kSigma), beam_at());
+        const double h = 2e-4;
+        auto intensity = [&](double x, double y) {
+            return std::norm(pla_field(ap, glm::dvec2(x, y)));
+        };
+        const double i0 = intensity(0, 0);
+        const double hxx = (intensity(h, 0) - 2 * i0 + intensity(-h, 0)) / (h * h);
+        const double hyy = (intensity(0, h) - 2 * i0 + intensity(0, -h)) / (h * h);
+        const double hxy =
+            (intensity(h, h) - intensity(h, -h) - intensity(-h, h) + intensity(-h, -h)) /
+            (4 * h * h);
+        CHECK(std::norm(ap.psi0) == Approx(i0).epsilon(1e-4));
+        CHECK(ap.inverse_peak_covariance[0] == Approx(-hxx / i0).epsilon(1e-3));
+        CHECK(ap.inverse_peak_covariance[3] == Approx(-hyy / i0).epsilon(1e-3));
+        // The diagonal that splits the square breaks the PLA's symmetry a
+        // little: a small cross term, the same in both.
+        CHECK(ap.inverse_peak_covariance[1] ==
+              Approx(-hxy / i0).margin(1e-4 * ap.inverse_peak_covariance[0]));
+        CHECK(ap.inverse_peak_covariance[2] == Approx(ap.inverse_peak_covariance[1]).epsilon(1e-12));
+    }
+}
