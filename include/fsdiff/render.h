@@ -16,9 +16,14 @@ namespace fsdiff {
 /// renderer; the other two exist so tests can check that all three agree.
 enum class Strategy {
     Mis,        ///< next-event estimation and BSDF sampling, power heuristic
-    LightOnly,  ///< next-event estimation only (emission found by BSDF rays ignored)
+    LightOnly,  ///< NEE only (emission found after non-delta BSDF samples is ignored)
     BsdfOnly,   ///< BSDF sampling only (delta lights are then invisible)
 };
+
+/// Limits of the settings (shared by the library, the CLI and the scene schema).
+constexpr int kMaxSpp = 1 << 24;
+constexpr int kMaxResolution = 1 << 15;
+constexpr int kMaxDepth = 1024;
 
 struct RenderSettings {
     std::optional<int> spp;            ///< samples per pixel (default: scene, else 16)

@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "fsdiff/error.h"
+#include "fsdiff/render.h"
 
 namespace fsdiff::cli {
 
@@ -19,7 +20,7 @@ bool parse_positive(const std::string& s, int max, int& out) {
 }  // namespace
 
 std::pair<int, int> parse_resolution(const std::string& option, const std::string& text) {
-    constexpr int kMax = 1 << 15;
+    constexpr int kMax = kMaxResolution;
     const auto x = text.find('x');
     int w = 0, h = 0;
     if (x == std::string::npos || !parse_positive(text.substr(0, x), kMax, w) ||

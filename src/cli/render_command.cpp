@@ -26,10 +26,10 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
     cmd->add_option("scene", o.scene, "Scene file (.gltf or .glb)")->required();
     cmd->add_option("-o,--output", o.output, "Output image (.exr, linear radiance)")->required();
     cmd->add_option("--spp", o.spp, "Samples per pixel (default: scene, else 16)")
-        ->check(CLI::Range(1, 1 << 24));
+        ->check(CLI::Range(1, kMaxSpp));
     cmd->add_option("--max-depth", o.max_depth,
                     "Maximum scattering events per path (default: scene, else 8)")
-        ->check(CLI::Range(0, 1024));
+        ->check(CLI::Range(0, kMaxDepth));
     cmd->add_option("--threads", o.threads, "Worker threads (0 = all cores)")
         ->check(CLI::Range(0, 4096));
     cmd->add_option("--seed", o.seed,

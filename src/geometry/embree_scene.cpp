@@ -81,7 +81,17 @@ void fill_ray(RTCRay& ray, const vec3& o, const vec3& d, float tfar) {
 }
 }  // namespace
 
+// Embree requires finite rays with coordinates below ~1.8e18 (it asserts
+// otherwise); such a ray can only come from a degenerate transform or a
+// NaN, and is treated as hitting nothing / as blocked.
+static bool valid_ray(const vec3& o, const vec3& d) {
+    constexpr float kLimit = 1e18f;
+    return glm::all(glm::lessThan(glm::abs(o), vec3(kLimit))) &&
+           glm::all(glm::lessThan(glm::abs(d), vec3(kLimit))) && glm::dot(d, d) > 0.0f;
+}
+
 RayHit EmbreeScene::intersect(const vec3& o, const vec3& d, float tfar) const {
+    if (!valid_ray(o, d)) return RayHit{};
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRayHit rh;
@@ -102,6 +112,7 @@ RayHit EmbreeScene::intersect(const vec3& o, const vec3& d, float tfar) const {
 }
 
 bool EmbreeScene::occluded(const vec3& o, const vec3& d, float tfar) const {
+    if (!valid_ray(o, d)) return true;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRay ray;

@@ -11,6 +11,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <set>
 
+#include "fsdiff/render.h"
 #include "fsdiff/scene.h"
 #include "io/load_error.h"
 #include "io/scene_schema.h"
@@ -34,10 +35,40 @@ const std::set<std::string> kSupportedExtensions = {
 // with the luminous efficacy of 555 nm light, 683 lm/W.
 constexpr double kLumensPerWatt = 683.0;
 
+// Largest world coordinate accepted (m): float keeps ~0.1 m resolution at
+// 1e15 m, and Embree refuses rays beyond ~1.8e18.
+constexpr double kMaxCoordinate = 1e15;
+
 // Image data is never needed (textures are not supported); skip decoding.
 bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
                 const unsigned char*, int, void*) {
     return true;
+}
+
+constexpr int kMaxJsonDepth = 256;
+
+// Deepest nesting of [ and { outside strings.
+int json_nesting_depth(const char* text, std::size_t size) {
+    int depth = 0, deepest = 0;
+    bool in_string = false, escaped = false;
+    for (std::size_t i = 0; i < size; ++i) {
+        const char c = text[i];
+        if (in_string) {
+            if (escaped)
+                escaped = false;
+            else if (c == '\\')
+                escaped = true;
+            else if (c == '"')
+                in_string = false;
+        } else if (c == '"') {
+            in_string = true;
+        } else if (c == '[' || c == '{') {
+            deepest = std::max(deepest, ++depth);
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+    return deepest;
 }
 
 std::string first_lines(std::string text) {
@@ -86,6 +117,7 @@ class Loader {
     tinygltf::Model model_;
     std::unique_ptr<detail::SceneData> data_;
     int default_material_ = -1;
+    std::set<int> visited_;  // nodes seen in the hierarchy walk
     // W per photometric unit of KHR_lights_punctual (docs/SCENE_FORMAT.md).
     double light_unit_scale_ = 1.0 / kLumensPerWatt;
 };
@@ -114,6 +146,22 @@ void Loader::parse() {
             fail("", "truncated binary glTF: the header declares " + std::to_string(header[1]) +
                          " bytes, the file has " + std::to_string(size));
     }
+
+    // The JSON parser inside tinygltf recurses once per nesting level; a
+    // hostile file nested 10^5 deep would overflow the stack. Real glTF
+    // nests a dozen levels.
+    in.clear();
+    in.seekg(0);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::size_t json_begin = 0, json_size = bytes.size();
+    if (binary && bytes.size() >= 20) {  // GLB: 12-byte header, then the JSON chunk
+        std::uint32_t chunk_length = 0;
+        std::memcpy(&chunk_length, bytes.data() + 12, 4);
+        json_begin = 20;
+        json_size = std::min<std::size_t>(chunk_length, bytes.size() - 20);
+    }
+    if (json_nesting_depth(bytes.data() + json_begin, json_size) > kMaxJsonDepth)
+        fail("", "JSON nested more than " + std::to_string(kMaxJsonDepth) + " levels deep");
 
     tinygltf::TinyGLTF gltf;
     gltf.SetImageLoader(skip_image, nullptr);
@@ -239,13 +287,21 @@ Loader::AccessorView Loader::view(int accessor_index, const std::string& what) {
     const std::size_t element =
         static_cast<std::size_t>(components) * static_cast<std::size_t>(component_size);
     const std::size_t stride = bv.byteStride ? bv.byteStride : element;
-    if (bv.byteOffset + bv.byteLength > buffer.data.size())
-        fail("bufferViews[" + std::to_string(a.bufferView) + "]",
-             "runs past the end of buffer " + std::to_string(bv.buffer) + " (" +
-                 std::to_string(bv.byteOffset + bv.byteLength) + " > " +
-                 std::to_string(buffer.data.size()) + " bytes)");
-    if (a.count > 0 && a.byteOffset + (a.count - 1) * stride + element > bv.byteLength)
+    const std::string view_at = "bufferViews[" + std::to_string(a.bufferView) + "]";
+    if (stride < element)
+        fail(view_at + ".byteStride", "byteStride " + std::to_string(stride) +
+                                          " is smaller than the element size " +
+                                          std::to_string(element) + " of " + at);
+    // Every comparison is arranged so that no sum can wrap around.
+    const std::size_t size = buffer.data.size();
+    if (bv.byteOffset > size || bv.byteLength > size - bv.byteOffset)
+        fail(view_at, "runs past the end of buffer " + std::to_string(bv.buffer) + " (offset " +
+                          std::to_string(bv.byteOffset) + " + length " +
+                          std::to_string(bv.byteLength) + " > " + std::to_string(size) + " bytes)");
+    if (a.count > 0 && (a.byteOffset > bv.byteLength || element > bv.byteLength - a.byteOffset ||
+                        a.count - 1 > (bv.byteLength - a.byteOffset - element) / stride))
         fail(at, "count " + std::to_string(a.count) + " with stride " + std::to_string(stride) +
+                     " from offset " + std::to_string(a.byteOffset) +
                      " runs past the end of bufferView " + std::to_string(a.bufferView) + " (" +
                      std::to_string(bv.byteLength) + " bytes)");
     return {buffer.data.data() + bv.byteOffset + a.byteOffset, stride, a.count, a.componentType,
@@ -265,7 +321,12 @@ std::vector<vec3> Loader::read_positions(int accessor_index, const dmat4& world,
         if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
             fail("accessors[" + std::to_string(accessor_index) + "]",
                  "vertex " + std::to_string(i) + " has a NaN or infinite coordinate");
-        out[i] = vec3(world * glm::dvec4(p[0], p[1], p[2], 1.0));
+        const glm::dvec3 w = glm::dvec3(world * glm::dvec4(p[0], p[1], p[2], 1.0));
+        // Beyond this, ray tracing in float (Embree) is meaningless and unsafe.
+        if (!(glm::all(glm::lessThan(glm::abs(w), glm::dvec3(kMaxCoordinate)))))
+            fail(at, "vertex " + std::to_string(i) +
+                         " lies beyond 1e15 m from the origin (node transform and position)");
+        out[i] = vec3(w);
     }
     return out;
 }
@@ -326,6 +387,12 @@ void Loader::add_mesh(int mesh_index, const dmat4& world, const std::string& nod
         const tinygltf::Primitive& prim = gm.primitives[pi];
         const std::string at =
             "meshes[" + std::to_string(mesh_index) + "].primitives[" + std::to_string(pi) + "]";
+        if (prim.mode < -1)
+            fail(at + ".mode", "negative primitive mode " + std::to_string(prim.mode));
+        if (prim.indices < -1)
+            fail(at + ".indices", "negative accessor index " + std::to_string(prim.indices));
+        if (prim.material < -1)
+            fail(at + ".material", "negative material index " + std::to_string(prim.material));
         const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
         if (mode != TINYGLTF_MODE_TRIANGLES)
             fail(at + ".mode", std::string("primitive mode ") + std::to_string(mode) + " (" +
@@ -358,10 +425,11 @@ void Loader::add_mesh(int mesh_index, const dmat4& world, const std::string& nod
                                               std::to_string(mesh.positions.size()) + " vertices)");
             if (flip)
                 std::swap(t.y, t.z);
-            const vec3 n = glm::cross(mesh.positions[t.y] - mesh.positions[t.x],
-                                      mesh.positions[t.z] - mesh.positions[t.x]);
-            const float len2 = glm::dot(n, n);
-            if (!(len2 > 0.0f) || !std::isfinite(len2)) {
+            // In double: a float cross product overflows for edges over ~4e9 m.
+            const glm::dvec3 n = glm::cross(glm::dvec3(mesh.positions[t.y] - mesh.positions[t.x]),
+                                            glm::dvec3(mesh.positions[t.z] - mesh.positions[t.x]));
+            const double len2 = glm::dot(n, n);
+            if (!(len2 > 0.0) || !std::isfinite(len2)) {
                 ++skipped;
                 continue;
             }
@@ -400,8 +468,16 @@ void Loader::add_camera(int camera_index, const dmat4& world, const tinygltf::No
     c.node_name = node.name;
     // Keep rotation and translation only: glTF forbids scaling cameras, but
     // exporters sometimes leave a uniform scale on the node.
-    const glm::dvec3 x = glm::normalize(glm::dvec3(world[0])), y0 = glm::dvec3(world[1]);
-    const glm::dvec3 y = glm::normalize(y0 - glm::dot(y0, x) * x);
+    const glm::dvec3 x0 = glm::dvec3(world[0]), y0 = glm::dvec3(world[1]);
+    const glm::dvec3 y1 = y0 - glm::dot(y0, x0) / glm::dot(x0, x0) * x0;
+    const glm::dvec3 origin = glm::dvec3(world[3]);
+    if (!(glm::length(x0) > 1e-12 && glm::length(y1) > 1e-12 * glm::length(y0) &&
+          glm::length(y0) > 1e-12) ||
+        !std::isfinite(glm::length(x0) + glm::length(y0)))
+        fail(at, "the transform of node '" + node.name + "' is degenerate (zero scale or NaN)");
+    if (!glm::all(glm::lessThan(glm::abs(origin), glm::dvec3(kMaxCoordinate))))
+        fail(at, "the camera lies beyond 1e15 m from the origin");
+    const glm::dvec3 x = glm::normalize(x0), y = glm::normalize(y1);
     const glm::dvec3 z = glm::cross(x, y);
     dmat4 rigid(1.0);
     rigid[0] = glm::dvec4(x, 0);
@@ -412,6 +488,8 @@ void Loader::add_camera(int camera_index, const dmat4& world, const tinygltf::No
     if (gc.type == "perspective") {
         c.yfov = static_cast<float>(gc.perspective.yfov);
         c.aspect = static_cast<float>(gc.perspective.aspectRatio);
+        if (gc.perspective.aspectRatio != 0.0 && !(c.aspect >= 1e-3f && c.aspect <= 1e3f))
+            fail(at + ".perspective.aspectRatio", "expected a number in [0.001, 1000]");
         c.znear = static_cast<float>(gc.perspective.znear);
         if (!(c.yfov > 0.0f && c.yfov < kPi))
             fail(at + ".perspective.yfov", "expected a number in (0, pi)");
@@ -420,7 +498,8 @@ void Loader::add_camera(int camera_index, const dmat4& world, const tinygltf::No
         c.xmag = static_cast<float>(std::abs(gc.orthographic.xmag));
         c.ymag = static_cast<float>(std::abs(gc.orthographic.ymag));
         c.znear = static_cast<float>(gc.orthographic.znear);
-        if (!(c.xmag > 0.0f && c.ymag > 0.0f))
+        if (!(c.xmag > 0.0f && c.ymag > 0.0f) ||
+            !(c.xmag / c.ymag >= 1e-3f && c.xmag / c.ymag <= 1e3f))
             fail(at + ".orthographic", "xmag and ymag must be non-zero");
     } else {
         fail(at + ".type", "expected \"perspective\" or \"orthographic\", got \"" + gc.type + "\"");
@@ -444,9 +523,17 @@ void Loader::add_light(int light_index, const dmat4& world, const std::string& n
     if (!(gl.intensity >= 0.0) || !std::isfinite(gl.intensity))
         fail(at + ".intensity", "expected a finite number >= 0");
     const Spectrum value = color * static_cast<float>(gl.intensity * light_unit_scale_);
-    const vec3 position = vec3(world * glm::dvec4(0, 0, 0, 1));
+    if (!is_finite(value))
+        fail(at + ".intensity", "color x intensity overflows single precision");
+    const glm::dvec3 position_d = glm::dvec3(world * glm::dvec4(0, 0, 0, 1));
+    if (!glm::all(glm::lessThan(glm::abs(position_d), glm::dvec3(kMaxCoordinate))))
+        fail(node_path, "the light lies beyond 1e15 m from the origin");
+    const vec3 position = vec3(position_d);
     // Punctual lights shine down their local -Z axis.
-    const vec3 axis = glm::normalize(vec3(world * glm::dvec4(0, 0, -1, 0)));
+    const glm::dvec3 axis_d = glm::dvec3(world * glm::dvec4(0, 0, -1, 0));
+    if (!(glm::length(axis_d) > 1e-12) || !std::isfinite(glm::length(axis_d)))
+        fail(node_path, "the transform of the light's node is degenerate (zero scale or NaN)");
+    const vec3 axis = vec3(glm::normalize(axis_d));
     if (gl.range > 0.0)
         warn(at + ": range is ignored (lights follow the inverse-square law)");
     if (gl.type == "point") {
@@ -472,13 +559,20 @@ void Loader::visit_node(int node_index, const dmat4& parent, int depth) {
     const std::string at = "nodes[" + std::to_string(node_index) + "]";
     if (node_index < 0 || static_cast<std::size_t>(node_index) >= model_.nodes.size())
         fail(at, "node index out of range");
-    // A node graph with a cycle is invalid glTF; stop instead of recursing forever.
-    if (depth > 256)
-        fail(at, "node hierarchy deeper than 256 (a cycle?)");
+    // glTF node graphs are trees: a node with two parents (or a cycle) would
+    // be instanced repeatedly, exponentially often in the worst case.
+    if (!visited_.insert(node_index).second)
+        fail(at, "the node appears twice in the hierarchy (more than one parent, or a cycle)");
+    if (depth > 1024)
+        fail(at, "node hierarchy deeper than 1024");
     const tinygltf::Node& node = model_.nodes[static_cast<std::size_t>(node_index)];
     const dmat4 world = parent * node_matrix(node);
     ExtrasReader extras(path_, at + ".extras", node.extras);
     extras.reject_unknown_keys();
+    if (node.mesh < -1)
+        fail(at + ".mesh", "negative mesh index " + std::to_string(node.mesh));
+    if (node.camera < -1)
+        fail(at + ".camera", "negative camera index " + std::to_string(node.camera));
     if (node.mesh >= 0)
         add_mesh(node.mesh, world, at);
     if (node.camera >= 0)
@@ -496,9 +590,9 @@ void Loader::visit_node(int node_index, const dmat4& parent, int depth) {
 
 void Loader::read_scene_extras(const tinygltf::Scene& scene, int scene_index) {
     ExtrasReader extras(path_, "scenes[" + std::to_string(scene_index) + "].extras", scene.extras);
-    data_->defaults.spp = extras.get_int("spp", 1, 1 << 24);
-    data_->defaults.max_depth = extras.get_int("max_depth", 0, 1024);
-    if (auto res = extras.get_int_array("resolution", 2, 1, 1 << 15)) {
+    data_->defaults.spp = extras.get_int("spp", 1, kMaxSpp);
+    data_->defaults.max_depth = extras.get_int("max_depth", 0, kMaxDepth);
+    if (auto res = extras.get_int_array("resolution", 2, 1, kMaxResolution)) {
         data_->defaults.width = (*res)[0];
         data_->defaults.height = (*res)[1];
     }
@@ -523,6 +617,8 @@ std::unique_ptr<detail::SceneData> Loader::load() {
 
     if (model_.scenes.empty())
         fail("scenes", "the file has no scene");
+    if (model_.defaultScene < -1)
+        fail("scene", "negative scene index " + std::to_string(model_.defaultScene));
     const int scene_index = model_.defaultScene >= 0 ? model_.defaultScene : 0;
     if (static_cast<std::size_t>(scene_index) >= model_.scenes.size())
         fail("scene", "default scene index out of range");
@@ -548,7 +644,16 @@ std::unique_ptr<detail::SceneData> Loader::load() {
 }  // namespace
 
 std::shared_ptr<Scene> load_scene(const std::string& path) {
-    return std::make_shared<Scene>(Loader(path).load());
+    try {
+        return std::make_shared<Scene>(Loader(path).load());
+    } catch (const Error&) {
+        throw;
+    } catch (const std::bad_alloc&) {
+        throw_input_error(
+            path, "", "out of memory while loading (a count or size in the file is too large?)");
+    } catch (const std::exception& e) {
+        throw_input_error(path, "", e.what());
+    }
 }
 
 }  // namespace fsdiff

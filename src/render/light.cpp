@@ -52,18 +52,22 @@ class SpotLight final : public Light {
         return s;
     }
     float power(float) const override {
-        // Exact for a hard cone at the mean angle; the light choice only needs
-        // a proportional estimate.
-        return 2.0f * kPi * (1.0f - 0.5f * (cos_inner_ + cos_outer_)) * luminance(intensity_);
+        // Exact: full intensity inside the inner cone, and the squared ramp
+        // integrates to a third of the band between the cones.
+        return 2.0f * kPi * ((1.0f - cos_inner_) + (cos_inner_ - cos_outer_) / 3.0f) *
+               luminance(intensity_);
     }
     bool is_delta() const override { return true; }
 
   private:
-    // glTF KHR_lights_punctual's recommended falloff: a linear ramp in
-    // cos(angle) from the outer to the inner cone, squared.
+    // glTF KHR_lights_punctual's falloff: a linear ramp in cos(angle) from
+    // the outer to the inner cone, squared. (glTF's sample code floors the
+    // ramp's width at 1e-3, which dims narrow spots; fsdiff applies the exact
+    // ramp, and a hard edge when the two cones coincide in float.)
     float falloff(float cos_angle) const {
-        const float scale = 1.0f / std::max(1e-3f, cos_inner_ - cos_outer_);
-        const float ramp = clamp01((cos_angle - cos_outer_) * scale);
+        if (cos_angle >= cos_inner_) return 1.0f;
+        if (!(cos_angle > cos_outer_)) return 0.0f;
+        const float ramp = (cos_angle - cos_outer_) / (cos_inner_ - cos_outer_);
         return ramp * ramp;
     }
     vec3 p_, axis_;

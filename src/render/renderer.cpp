@@ -28,7 +28,6 @@ namespace fsdiff {
 namespace {
 
 constexpr int kTileSize = 16;
-constexpr int kMaxResolution = 1 << 15;
 
 const CameraDesc& select_camera(const detail::SceneData& scene, const std::string& name,
                                 CameraDesc& fallback) {
@@ -123,8 +122,8 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
     }
     if (height == 0)  // not given: keep the camera's own aspect ratio
         height = std::max(1, static_cast<int>(std::lround(width / cam_desc.natural_aspect())));
-    check_range("spp", spp, 1, 1 << 24);
-    check_range("max-depth", max_depth, 0, 1024);
+    check_range("spp", spp, 1, kMaxSpp);
+    check_range("max-depth", max_depth, 0, kMaxDepth);
     check_range("width", width, 1, kMaxResolution);
     check_range("height", height, 1, kMaxResolution);
     const int threads = settings.threads > 0

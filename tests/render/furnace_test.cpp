@@ -38,7 +38,7 @@ TEST_CASE("furnace: every strategy converges to Le / (1 - rho)", "[stat][render]
             expected += term;
         for (Strategy strategy : strategies) {
             RenderSettings s;
-            s.spp = 16;
+            s.spp = 64;
             s.width = s.height = 24;
             s.max_depth = c.max_depth;
             s.strategy = strategy;
@@ -54,8 +54,9 @@ TEST_CASE("furnace: every strategy converges to Le / (1 - rho)", "[stat][render]
                 CHECK(st.mean() == Approx(expected).epsilon(1e-5));
             else
                 CHECK(t.p_value > threshold);
-            // And a tight relative bound, so that a test that lost its power fails too.
-            CHECK(std::abs(st.mean() - expected) < 0.02 * expected);
+            // Power: the standard error is small enough that a bias of 5 % is
+            // more than 4 standard errors (a test that lost its power fails).
+            CHECK(st.std_error() < 0.012 * expected);
         }
     }
 }

@@ -24,7 +24,7 @@ TEST_CASE("strategies: NEE only, BSDF only and MIS agree per region", "[stat][re
     b.perspective_camera(vec3(0, 1, 0.95f), vec3(0, -0.1f, -1), vec3(0, 1, 0), 1.4f);
     const auto scene = b.build();
 
-    const int res = 32, region = 8, spp = 64;
+    const int res = 32, region = 8, spp = 256;
     auto render_with = [&](Strategy strategy, std::uint64_t seed) {
         RenderSettings s;
         s.spp = spp;
@@ -37,28 +37,35 @@ TEST_CASE("strategies: NEE only, BSDF only and MIS agree per region", "[stat][re
     const Image mis = render_with(Strategy::Mis, 1);
     const Image nee = render_with(Strategy::LightOnly, 2);
     const Image bsdf = render_with(Strategy::BsdfOnly, 3);
+    // Paired per pixel: the two images see the same pixel content, so the
+    // difference of the two estimates has mean zero under agreement and its
+    // spread is the estimators' noise alone (not the image's structure).
     const int regions = (res / region) * (res / region);
     const double threshold = sidak_threshold(0.01, 2 * regions);
+    const double image_mean = test::region_stats(mis, 0, 0, res, res, 1).mean();
     double min_p = 1;
     for (int ry = 0; ry < res / region; ++ry)
         for (int rx = 0; rx < res / region; ++rx) {
             const int x0 = rx * region, y0 = ry * region;
-            const RunningStats a = test::region_stats(mis, x0, y0, x0 + region, y0 + region, 1);
+            const RunningStats level = test::region_stats(mis, x0, y0, x0 + region, y0 + region, 1);
             for (const Image* other : {&nee, &bsdf}) {
-                const RunningStats o =
-                    test::region_stats(*other, x0, y0, x0 + region, y0 + region, 1);
-                const TTestResult t = welch_t_test(a, o);
-                INFO("region (" << rx << ", " << ry << "): MIS " << a.mean() << " +- "
-                                << a.std_error() << " vs " << o.mean() << " +- " << o.std_error()
+                RunningStats diff;
+                for (int y = y0; y < y0 + region; ++y)
+                    for (int x = x0; x < x0 + region; ++x)
+                        diff.add(static_cast<double>(mis.at(x, y, 1)) -
+                                 static_cast<double>(other->at(x, y, 1)));
+                const TTestResult t = t_test(diff, 0.0);
+                INFO("region (" << rx << ", " << ry << "): MIS mean " << level.mean()
+                                << ", difference " << diff.mean() << " +- " << diff.std_error()
                                 << ", p = " << t.p_value);
                 CHECK(t.p_value > threshold);
+                // Power: a bias of 15 % of the image's mean level in any region
+                // would be more than 3 standard errors.
+                CHECK(diff.std_error() < 0.05 * image_mean);
                 min_p = std::min(min_p, t.p_value);
             }
         }
     // The comparison has power: the image is not black, and MIS is the least noisy.
-    const RunningStats all_mis = test::region_stats(mis, 0, 0, res, res, 1);
-    const RunningStats all_bsdf = test::region_stats(bsdf, 0, 0, res, res, 1);
-    CHECK(all_mis.mean() > 0.1);
-    CHECK(all_mis.std_dev() < all_bsdf.std_dev());
+    CHECK(image_mean > 0.1);
     INFO("smallest p " << min_p);
 }

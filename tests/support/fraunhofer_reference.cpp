@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace fsdiff::test {
 namespace {
@@ -16,6 +17,35 @@ using cdouble = std::complex<double>;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+// Neumaier's compensated summation. Quadratures here add up to ~1e7 terms
+// of one sign; plain summation then drifts by ~1e-12 (measured on the power
+// of a plane), compensated summation stays at a few eps.
+class Sum {
+  public:
+    void add(double v) {
+        const double t = sum_ + v;
+        comp_ += std::fabs(sum_) >= std::fabs(v) ? (sum_ - t) + v : (v - t) + sum_;
+        sum_ = t;
+    }
+    double value() const { return sum_ + comp_; }
+
+  private:
+    double sum_ = 0.0;
+    double comp_ = 0.0;
+};
+
+class ComplexSum {
+  public:
+    void add(cdouble v) {
+        re_.add(v.real());
+        im_.add(v.imag());
+    }
+    cdouble value() const { return {re_.value(), im_.value()}; }
+
+  private:
+    Sum re_, im_;
+};
 
 // ------------------------------------------------------------ Gauss-Legendre
 
@@ -52,14 +82,14 @@ GaussRule make_gauss_rule(int n) {
             legendre(n, x, p, dp);
             const double dx = p / dp;
             x -= dx;
-            if (std::fabs(dx) < 1e-17) {
+            if (std::fabs(dx) <= 2.0 * kEps) {
                 break;
             }
         }
         legendre(n, x, p, dp);
         const auto idx = static_cast<std::size_t>(i);
-        rule.x[idx] = 0.5 * (1.0 - x);  // ascending on [0, 1]
-        rule.w[idx] = 1.0 / ((1.0 - x * x) * dp * dp);  // 2 / (...) halved for [0, 1]
+        rule.x[idx] = 0.5 * (1.0 - x);                          // ascending on [0, 1]
+        rule.w[idx] = 1.0 / ((1.0 - x) * (1.0 + x) * dp * dp);  // 2 / (...) halved for [0, 1]
     }
     return rule;
 }
@@ -77,7 +107,9 @@ const GaussRule& gauss_rule(int n) {
 
 // ------------------------------------------------------------ geometry
 
-double cross2(const glm::dvec2& a, const glm::dvec2& b) { return a.x * b.y - a.y * b.x; }
+double cross2(const glm::dvec2& a, const glm::dvec2& b) {
+    return a.x * b.y - a.y * b.x;
+}
 
 // Distance from the origin to the segment [a, b].
 double origin_segment_distance(const glm::dvec2& a, const glm::dvec2& b) {
@@ -93,7 +125,8 @@ double origin_triangle_distance(const glm::dvec2& a, const glm::dvec2& b, const 
     const double s0 = cross2(b - a, -a);
     const double s1 = cross2(c - b, -b);
     const double s2 = cross2(a - c, -c);
-    const bool inside = (s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0) || (s0 <= 0.0 && s1 <= 0.0 && s2 <= 0.0);
+    const bool inside =
+        (s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0) || (s0 <= 0.0 && s1 <= 0.0 && s2 <= 0.0);
     if (inside) {
         return 0.0;
     }
@@ -108,6 +141,23 @@ double diameter(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
 struct Piece {
     glm::dvec2 a, b, c;
 };
+
+// Calls f(q, weight) for the nodes of the order x order Gauss-Legendre rule
+// on the Duffy-collapsed square of the piece:
+// q(u, v) = a + u (b - a) + u v (c - b), d^2q = 2 |S| u du dv.
+template <typename F>
+void for_each_node(const Piece& pc, const GaussRule& rule, F&& f) {
+    const glm::dvec2 ba = pc.b - pc.a;
+    const glm::dvec2 cb = pc.c - pc.b;
+    const double jac = std::fabs(cross2(ba, cb));  // 2 |S|
+    for (std::size_t i = 0; i < rule.x.size(); ++i) {
+        const double u = rule.x[i];
+        const double wu = rule.w[i] * u * jac;
+        for (std::size_t j = 0; j < rule.x.size(); ++j) {
+            f(pc.a + u * (ba + rule.x[j] * cb), wu * rule.w[j]);
+        }
+    }
+}
 
 // Calls integrate(piece) for the pieces of triangle abc. Coarse stage:
 // split into four similar triangles (edge midpoints) while the diameter
@@ -177,8 +227,7 @@ void for_each_piece(const Piece& root, double split_size, double h_max, double c
 
 void check_options(const QuadratureOptions& o) {
     if (o.order < 2 || o.order > kMaxOrder || o.coarse_order < 1 || o.coarse_order >= o.order ||
-        !(o.max_phase_rad > 0.0) || !(o.max_piece_sigmas > 0.0) ||
-        !(o.clip_radius_sigmas > 0.0)) {
+        !(o.max_phase_rad > 0.0) || !(o.max_piece_sigmas > 0.0) || !(o.clip_radius_sigmas > 0.0)) {
         throw std::invalid_argument("fraunhofer_reference: invalid QuadratureOptions");
     }
 }
@@ -246,8 +295,8 @@ cdouble tail_integral(double x, double kappa, double sigma) {
         return sp * std::exp(-u * u) * std::polar(1.0, -2.0 * u * c) * faddeeva_upper({-c, u});
     }
     const double u = -x / (2.0 * sigma);
-    const cdouble mirrored = sp * std::exp(-u * u) * std::polar(1.0, 2.0 * u * c) *
-                             faddeeva_upper({c, u});
+    const cdouble mirrored =
+        sp * std::exp(-u * u) * std::polar(1.0, 2.0 * u * c) * faddeeva_upper({c, u});
     return 2.0 * sp * std::exp(-c * c) - mirrored;
 }
 
@@ -257,7 +306,8 @@ cdouble interval_integral(double a, double c, double kappa, double sigma) {
 
 void check_beam(double k, double sigma) {
     if (!(k > 0.0) || !std::isfinite(k) || !(sigma > 0.0) || !std::isfinite(sigma)) {
-        throw std::invalid_argument("fraunhofer_reference: k and sigma must be positive and finite");
+        throw std::invalid_argument(
+            "fraunhofer_reference: k and sigma must be positive and finite");
     }
 }
 
@@ -334,56 +384,45 @@ PsiEstimate psi_with_error(const ReferenceAperture& ap, const glm::dvec2& xi,
     const GaussRule& fine = gauss_rule(options.order);
     const GaussRule& coarse = gauss_rule(options.coarse_order);
 
-    cdouble sum_fine = 0.0;
-    cdouble sum_coarse = 0.0;
-    double sum_abs = 0.0;
+    ComplexSum sum_fine;
+    ComplexSum sum_coarse;
+    Sum sum_abs;
     PsiEstimate result;
     bool clipped = false;
 
     for (const ProjectedTriangle& tri : ap.triangles) {
-        // On this face the integrand is exp(-|q|^2 / (4 sigma^2) - i (K.(q - q0) + phase0)).
+        // On this face k (xi.q + z(q)) = K.q + k z(0), with K = k (xi + grad_z)
+        // and z(0) the depth of the face's plane on the beam axis, so the
+        // integrand is exp(-|q|^2 / (4 sigma^2) - i (K.q + phase0)).
         const glm::dvec2 K = k * (xi + tri.grad_z);
-        const double phase0 = k * (glm::dot(xi, tri.q[0]) + tri.z[0]);
+        const double phase0 = k * tri.depth(glm::dvec2(0.0));
         const double K_len = glm::length(K);
         double h_max = options.max_piece_sigmas * sigma;
         if (K_len > 0.0) {
             h_max = std::min(h_max, options.max_phase_rad / K_len);
         }
-        const glm::dvec2 q0 = tri.q[0];
-        auto rule_sum = [&](const Piece& pc, const GaussRule& rule, double* abs_sum) {
-            // Duffy: q(u, v) = a + u (b - a) + u v (c - b), dq = 2 |S| u du dv.
-            const glm::dvec2 ba = pc.b - pc.a;
-            const glm::dvec2 cb = pc.c - pc.b;
-            const double jac = std::fabs(cross2(ba, cb));
-            cdouble s = 0.0;
-            double sa = 0.0;
-            const std::size_t n = rule.x.size();
-            for (std::size_t i = 0; i < n; ++i) {
-                const double u = rule.x[i];
-                const double wu = rule.w[i] * u * jac;
-                for (std::size_t j = 0; j < n; ++j) {
-                    const glm::dvec2 q = pc.a + u * (ba + rule.x[j] * cb);
-                    const double amp = wu * rule.w[j] * std::exp(-glm::dot(q, q) * inv4s2);
-                    const double ph = -(glm::dot(K, q - q0) + phase0);
-                    s += amp * cdouble(std::cos(ph), std::sin(ph));
-                    sa += amp;
-                }
-            }
-            if (abs_sum != nullptr) {
-                *abs_sum += sa;
-            }
-            return s;
+        auto integrand = [&](const glm::dvec2& q, double weight) {
+            const double amp = weight * std::exp(-glm::dot(q, q) * inv4s2);
+            const double ph = -(glm::dot(K, q) + phase0);
+            return std::make_pair(amp, amp * cdouble(std::cos(ph), std::sin(ph)));
         };
         for_each_piece({tri.q[0], tri.q[1], tri.q[2]}, options.max_piece_sigmas * sigma, h_max,
                        clip_radius, options.max_pieces, result.pieces, clipped,
                        [&](const Piece& pc) {
-                           sum_fine += rule_sum(pc, fine, &sum_abs);
-                           sum_coarse += rule_sum(pc, coarse, nullptr);
+                           for_each_node(pc, fine, [&](const glm::dvec2& q, double weight) {
+                               const auto [amp, value] = integrand(q, weight);
+                               sum_fine.add(value);
+                               sum_abs.add(amp);
+                           });
+                           for_each_node(pc, coarse, [&](const glm::dvec2& q, double weight) {
+                               sum_coarse.add(integrand(q, weight).second);
+                           });
                        });
     }
     const double scale = k / (2.0 * kPi) / std::sqrt(2.0 * kPi * sigma * sigma);
-    result.value = scale * sum_fine;
-    result.error_estimate = scale * (std::abs(sum_fine - sum_coarse) + 16.0 * kEps * sum_abs);
+    result.value = scale * sum_fine.value();
+    result.error_estimate =
+        scale * (std::abs(sum_fine.value() - sum_coarse.value()) + 16.0 * kEps * sum_abs.value());
     if (clipped) {
         const double r2 = options.clip_radius_sigmas * options.clip_radius_sigmas;
         result.error_estimate +=
@@ -407,27 +446,19 @@ double power(const ReferenceAperture& ap, const QuadratureOptions& options) {
     const double sigma = ap.sigma_m;
     const double inv2s2 = 1.0 / (2.0 * sigma * sigma);
     const GaussRule& rule = gauss_rule(options.order);
-    double sum = 0.0;
+    Sum sum;
     std::size_t pieces = 0;
     bool clipped = false;
     for (const ProjectedTriangle& tri : ap.triangles) {
         const double h = options.max_piece_sigmas * sigma;
-        for_each_piece({tri.q[0], tri.q[1], tri.q[2]}, h, h, options.clip_radius_sigmas * sigma, options.max_pieces, pieces, clipped,
-                       [&](const Piece& pc) {
-                           const glm::dvec2 ba = pc.b - pc.a;
-                           const glm::dvec2 cb = pc.c - pc.b;
-                           const double jac = std::fabs(cross2(ba, cb));
-                           for (std::size_t i = 0; i < rule.x.size(); ++i) {
-                               const double u = rule.x[i];
-                               for (std::size_t j = 0; j < rule.x.size(); ++j) {
-                                   const glm::dvec2 q = pc.a + u * (ba + rule.x[j] * cb);
-                                   sum += rule.w[i] * rule.w[j] * u * jac *
-                                          std::exp(-glm::dot(q, q) * inv2s2);
-                               }
-                           }
+        for_each_piece({tri.q[0], tri.q[1], tri.q[2]}, h, h, options.clip_radius_sigmas * sigma,
+                       options.max_pieces, pieces, clipped, [&](const Piece& pc) {
+                           for_each_node(pc, rule, [&](const glm::dvec2& q, double weight) {
+                               sum.add(weight * std::exp(-glm::dot(q, q) * inv2s2));
+                           });
                        });
     }
-    return sum / (2.0 * kPi * sigma * sigma);
+    return sum.value() / (2.0 * kPi * sigma * sigma);
 }
 
 std::complex<double> psi_rectangle(double x0, double x1, double y0, double y1, double z0, double k,

@@ -63,11 +63,11 @@ struct ProjectedTriangle {
 /// The projected obstacle and the beam it is seen by.
 struct ReferenceAperture {
     double wavelength_m = 0;
-    double k = 0;        ///< 2 pi / wavelength_m (rad/m)
-    double sigma_m = 0;  ///< beam width (m)
+    double k = 0;                              ///< 2 pi / wavelength_m (rad/m)
+    double sigma_m = 0;                        ///< beam width (m)
     std::vector<ProjectedTriangle> triangles;  ///< front faces only
-    std::size_t back_faces = 0;   ///< triangles dropped because n.d > 0
-    std::size_t degenerate = 0;   ///< dropped: zero or non-finite normal, or seen edge-on
+    std::size_t back_faces = 0;                ///< triangles dropped because n.d > 0
+    std::size_t degenerate = 0;  ///< dropped: zero or non-finite normal, or seen edge-on
 };
 
 /// Projects triangles onto the aperture plane of the beam (p, d, t, b).
@@ -83,44 +83,60 @@ ReferenceAperture make_reference_aperture(const std::vector<ReferenceTriangle>& 
                                           const glm::dvec3& t, const glm::dvec3& b,
                                           double wavelength_m, double sigma_m);
 
-/// Quadrature controls. Each projected triangle is split recursively into
-/// four similar halves-size triangles until a piece's diameter h is at most
-/// max_piece_sigmas * sigma and at most max_phase_rad / |K|, where
-/// K = k (xi + grad_z) is the spatial frequency of the integrand on that
-/// face (rad/m; the depth plane adds k grad_z). Each piece is integrated by
-/// an order x order Gauss-Legendre rule on the Duffy-collapsed square.
-/// Pieces wholly farther than clip_radius_sigmas * sigma from the beam axis
-/// are dropped: with R = clip_radius_sigmas * sigma, the dropped part of psi
-/// is at most exp(-R^2 / (4 sigma^2)) times the psi(0) of an unobstructed
-/// plane, (k / 2 pi) 2 sqrt(2 pi) sigma, i.e. exp(-25) = 1.4e-11 of it at
-/// the default R = 10 sigma (exp(-R^2 / (2 sigma^2)) = 2e-22 of the power).
+/// Quadrature controls. Each projected triangle is first split into four
+/// similar half-size triangles while its diameter exceeds max_piece_sigmas *
+/// sigma (dropping pieces wholly beyond the clip radius), then each piece is
+/// cut uniformly into m^2 similar triangles, m = ceil(h / h_max), with
+///     h_max = min(max_piece_sigmas * sigma, max_phase_rad / |K|),
+/// K = k (xi + grad_z) the spatial frequency of the integrand on that face
+/// (rad/m; the depth plane adds k grad_z to k xi). Each piece is integrated
+/// by an order x order Gauss-Legendre rule on the Duffy-collapsed square
+/// (q = a + u (b - a) + u v (c - b), dq = 2 |S| u du dv), summed with
+/// compensated (Neumaier) summation.
+/// Clipping: pieces wholly farther than R = clip_radius_sigmas * sigma from
+/// the beam axis are dropped. Since |phi| = exp(-|q|^2/(4 sigma^2)) / sqrt(2 pi sigma^2),
+/// the dropped part of psi is at most exp(-R^2 / (4 sigma^2)) times
+/// psi_plane(0) = (k / 2 pi) 2 sqrt(2 pi) sigma, the psi(0) of an
+/// unobstructed plane: exp(-36) = 2.3e-16 of it at the default R = 12 sigma
+/// (and exp(-R^2 / (2 sigma^2)) = 5e-32 of the power).
 struct QuadratureOptions {
     int order = 32;                 ///< Gauss-Legendre points per direction, 2..64
     int coarse_order = 24;          ///< for the error estimate, 1..order-1
     double max_phase_rad = 40.0;    ///< max |K| h per piece (rad)
     double max_piece_sigmas = 2.0;  ///< max h / sigma per piece
-    double clip_radius_sigmas = 10.0;
+    double clip_radius_sigmas = 12.0;
     std::size_t max_pieces = std::size_t(1) << 22;  ///< per call; exceeded -> std::runtime_error
 };
 
 struct PsiEstimate {
-    std::complex<double> value;  ///< psi(xi) at options.order (unit: 1/m^0, per unit xi-area amplitude)
+    std::complex<double> value;  ///< psi(xi) at options.order (dimensionless)
     /// Estimated bound on |value - exact|: |value - value at coarse_order|
     /// (a bound on the coarse result, so pessimistic for the fine one) plus
     /// the clipping bound above if any piece was clipped, plus 16 eps times
     /// the integral of |integrand| (rounding).
     double error_estimate = 0;
-    std::size_t pieces = 0;      ///< number of pieces integrated
+    std::size_t pieces = 0;  ///< number of pieces integrated
 };
 
-/// psi(xi) of the aperture (see the conventions above), by quadrature.
-/// Accuracy at the defaults, measured in fraunhofer_reference_test.cpp
-/// against the closed form for rectangles (sigma = 25 lambda, |K| times the
-/// triangle size up to ~900 rad): better than 1e-12 of max|psi|.
+/// psi(xi) of the aperture (see the conventions above; dimensionless), by
+/// quadrature. Accuracy at the defaults, measured in
+/// fraunhofer_reference_test.cpp against the closed form for rectangles
+/// (sigma = 25 lambda; k |xi + grad_z| times the triangle size up to
+/// ~850 rad): error below 1e-14 of max|psi| (typically 3e-15), below 1e-13 of
+/// the local |psi| even where that is 1e-4 of max|psi|. Cost: ~1600 integrand
+/// evaluations per piece, ~1-2 ms per xi for a plate of ~1.5 sigma at
+/// |xi| <= 0.3, ~60 ms at k |K| size ~ 600 rad.
+/// Not included in any estimate: the rounding of the input coordinates
+/// themselves. A vertex at distance r from p is known to ~eps r, i.e. a
+/// phase of ~k eps r (1e-12 rad for r = 1000 lambda): the triangles are then
+/// a slightly different obstacle than the one intended. Keep p near the
+/// obstacle (or the coordinates exactly representable) when comparing
+/// against a closed form at the 1e-12 level.
 std::complex<double> psi(const ReferenceAperture& aperture, const glm::dvec2& xi,
                          const QuadratureOptions& options = {});
 
-/// psi(xi) with an error estimate (costs about 1.5 times psi()).
+/// psi(xi) with an error estimate (costs 1 + (coarse_order / order)^2 = 1.56
+/// times psi() at the defaults).
 PsiEstimate psi_with_error(const ReferenceAperture& aperture, const glm::dvec2& xi,
                            const QuadratureOptions& options = {});
 
@@ -138,9 +154,10 @@ double power(const ReferenceAperture& aperture, const QuadratureOptions& options
 /// (an oriented integral: swapping a and c flips the sign). Each I is a
 /// difference of erfc of complex argument, evaluated through faddeeva_w at
 /// arguments in the closed upper half plane only, so nothing overflows for
-/// any k xi sigma (exp(kappa^2 sigma^2) is never formed). Relative accuracy
-/// ~1e-14 per factor, except for the cancellation of a narrow interval
-/// (relative error ~1e-16 sigma / (c - a)).
+/// any k xi sigma (exp(kappa^2 sigma^2) is never formed). Error of each
+/// factor ~1e-15 of its magnitude scale, except for the cancellation of a
+/// narrow interval (relative error ~eps sigma / (c - a)). Throws
+/// std::invalid_argument unless k and sigma are positive and finite.
 std::complex<double> psi_rectangle(double x0, double x1, double y0, double y1, double z0, double k,
                                    double sigma, const glm::dvec2& xi);
 
