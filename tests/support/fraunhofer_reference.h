@@ -33,6 +33,9 @@
 //   convex solids: the caller's responsibility, not checked). The depth
 //   phase exp(-i k z) follows S1.13 of the seed; phi is *not* attenuated by
 //   exp(-z^2 / (4 sigma^2)) (the beam profile is that of the aperture plane).
+//   Consequence: a face with depth gradient g has the pattern of its
+//   projection shifted to be centred on xi = -g (psi(xi) = psi_flat(xi + g),
+//   tested for a plate tilted by 60 degrees, |g| = tan 60 = 1.73).
 #pragma once
 
 #include <complex>
@@ -122,16 +125,17 @@ struct PsiEstimate {
 /// quadrature. Accuracy at the defaults, measured in
 /// fraunhofer_reference_test.cpp against the closed form for rectangles
 /// (sigma = 25 lambda; k |xi + grad_z| times the triangle size up to
-/// ~850 rad): error below 1e-14 of max|psi| (typically 3e-15), below 1e-13 of
-/// the local |psi| even where that is 1e-4 of max|psi|. Cost: ~1600 integrand
-/// evaluations per piece, ~1-2 ms per xi for a plate of ~1.5 sigma at
-/// |xi| <= 0.3, ~60 ms at k |K| size ~ 600 rad.
+/// ~850 rad): error 3e-15 of max|psi| with exactly representable vertices,
+/// and at most ~1e-14 of the local |psi| where that is 1e-4 of max|psi|.
+/// Cost: ~1600 integrand evaluations per piece; ~1 ms per xi for a plate of
+/// ~1.5 sigma at |xi| <= 0.3, ~50 ms at k |K| size ~ 600 rad.
 /// Not included in any estimate: the rounding of the input coordinates
 /// themselves. A vertex at distance r from p is known to ~eps r, i.e. a
-/// phase of ~k eps r (1e-12 rad for r = 1000 lambda): the triangles are then
-/// a slightly different obstacle than the one intended. Keep p near the
-/// obstacle (or the coordinates exactly representable) when comparing
-/// against a closed form at the 1e-12 level.
+/// phase of ~k eps r (6e-14 rad at r = 2 sigma = 50 lambda, 1e-12 rad at
+/// r = 1000 lambda): the triangles are a slightly different obstacle than the
+/// one intended (measured: 1.4e-14 of max|psi| for a plate in a rotated
+/// frame). Keep p near the obstacle, or the coordinates exactly
+/// representable, when comparing with a closed form below that level.
 std::complex<double> psi(const ReferenceAperture& aperture, const glm::dvec2& xi,
                          const QuadratureOptions& options = {});
 

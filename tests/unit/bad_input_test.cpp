@@ -5,6 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include <functional>
+#include <nlohmann/json.hpp>
+
 #include "tests/support/cli_runner.h"
 
 using namespace fsdiff::test;
@@ -111,5 +114,73 @@ TEST_CASE("bad input: outputs that cannot or must not be written", "[cli][inputs
         expect_failure({"render", scene}, 2, "--output is required", out);
         expect_failure({"render", scene, "-o", out, "--bogus"}, 2, "--bogus", out);
         expect_failure({}, 2, "A subcommand is required", out);
+    }
+}
+
+TEST_CASE("bad input: hostile files (from a review) fail cleanly", "[cli][inputs]") {
+    // Each case edits tests/inputs/valid_small.gltf (nodes: 0 quad, 1 light,
+    // 2 camera; scene 0 lists all three) in one way.
+    const std::string dir = temp_dir("hostile");
+    const std::string out = dir + "/out.exr";
+    std::ifstream in(source_path("tests/inputs/valid_small.gltf"));
+    const nlohmann::json base = nlohmann::json::parse(in);
+    struct Case {
+        const char* name;
+        std::function<void(nlohmann::json&)> edit;
+        const char* message;
+    };
+    const Case cases[] = {
+        {"two_parents", [](nlohmann::json& j) { j["nodes"][1]["children"] = {0}; },
+         "appears twice in the hierarchy"},
+        {"cycle", [](nlohmann::json& j) { j["nodes"][0]["children"] = {0}; },
+         "appears twice in the hierarchy"},
+        {"stride_smaller_than_element",
+         [](nlohmann::json& j) { j["bufferViews"][0]["byteStride"] = 4; },
+         "is smaller than the element size"},
+        {"offset_wraps_around",
+         [](nlohmann::json& j) { j["bufferViews"][0]["byteOffset"] = 18446744073709551600ull; },
+         "runs past the end of buffer"},
+        {"huge_count",
+         [](nlohmann::json& j) { j["accessors"][0]["count"] = 4611686018427387904ull; },
+         "runs past the end of bufferView"},
+        {"camera_scaled_to_zero",
+         [](nlohmann::json& j) {
+             j["nodes"][2]["scale"] = {0, 0, 0};
+         },
+         "is degenerate"},
+        {"light_scaled_to_zero",
+         [](nlohmann::json& j) {
+             j["nodes"][1]["scale"] = {0, 0, 0};
+         },
+         "is degenerate"},
+        {"far_away_mesh",
+         [](nlohmann::json& j) {
+             j["nodes"][0]["translation"] = {1e19, 0, 0};
+         },
+         "beyond 1e15 m"},
+        {"negative_material",
+         [](nlohmann::json& j) { j["meshes"][0]["primitives"][0]["material"] = -5; },
+         "negative material index"},
+        {"aspect_ratio_absurd",
+         [](nlohmann::json& j) { j["cameras"][0]["perspective"]["aspectRatio"] = 1e-30; },
+         "aspectRatio"},
+    };
+    for (const Case& c : cases) {
+        SECTION(c.name) {
+            nlohmann::json j = base;
+            c.edit(j);
+            const std::string path = dir + "/" + c.name + ".gltf";
+            std::ofstream(path) << j.dump();
+            expect_failure({"render", path, "-o", out, "--spp", "1", "--resolution", "8x8"}, 1,
+                           path, out);
+            expect_failure({"render", path, "-o", out, "--spp", "1", "--resolution", "8x8"}, 1,
+                           c.message, out);
+        }
+    }
+    SECTION("JSON nested 100000 levels deep") {
+        const std::string path = dir + "/deep.gltf";
+        std::ofstream(path) << "{\"asset\": {\"version\": \"2.0\"}, \"extras\": "
+                            << std::string(100000, '[') << std::string(100000, ']') << "}";
+        expect_failure({"render", path, "-o", out}, 1, "nested more than", out);
     }
 }

@@ -147,6 +147,17 @@ Beam make_beam(const glm::dvec3& p) {
     return beam;
 }
 
+// The beam along the world z axis through the origin: plate vertices are
+// then exact sums of the given coordinates, no rounding of the geometry.
+Beam aligned_beam() {
+    Beam beam;
+    beam.p = glm::dvec3(0.0);
+    beam.d = glm::dvec3(0, 0, 1);
+    beam.t = glm::dvec3(1, 0, 0);
+    beam.b = glm::dvec3(0, 1, 0);
+    return beam;
+}
+
 ReferenceTriangle facing(ReferenceTriangle tri, const glm::dvec3& d, bool front) {
     const glm::dvec3 n = glm::cross(tri.v[1] - tri.v[0], tri.v[2] - tri.v[0]);
     if ((glm::dot(n, d) < 0) != front) {
@@ -322,51 +333,52 @@ TEST_CASE("Faddeeva w satisfies its differential equation across the real axis",
 
 TEST_CASE("Reference psi by quadrature matches the closed form for an offset rectangle",
           "[reference]") {
-    const Beam beam = make_beam(glm::dvec3(0.0));
-    const double s = beam.sigma;
-    // 1.4 sigma x 1.3 sigma, offset from the beam centre, at a depth.
-    const double x0 = 0.3 * s, x1 = 1.7 * s, y0 = -0.2 * s, y1 = 1.1 * s, z0 = 0.37 * s;
-    const double max_psi = std::abs(psi_rectangle(x0, x1, y0, y1, z0, beam.k, s, {0.0, 0.0}));
-    REQUIRE(max_psi > 0);
-    const std::vector<glm::dvec2> grid = disk_grid(0.3, 21);
-
-    for (int variant = 0; variant < 2; ++variant) {
-        const auto tris = variant == 0 ? flat_plate(beam, x0, x1, y0, y1, z0)
-                                       : flat_plate_fan(beam, x0, x1, y0, y1, z0);
-        const ReferenceAperture ap =
-            make_reference_aperture(tris, beam.p, beam.d, beam.t, beam.b, beam.lambda, s);
-        REQUIRE(ap.triangles.size() == tris.size());
-        double max_err = 0, max_est = 0, min_margin = 1e300;
-        for (const glm::dvec2& xi : grid) {
-            const cd ref = psi_rectangle(x0, x1, y0, y1, z0, beam.k, s, xi);
-            double err = 0;
-            if (variant == 0) {
+    // In a rotated frame (projection bugs show) and in the world frame,
+    // where the plate's vertices carry no rounding. In the rotated frame
+    // they do: ~eps |v - p| = 5e-21 m, a phase of ~6e-14 rad, so there the
+    // plate differs from the closed form's by that much.
+    for (int frame = 0; frame < 2; ++frame) {
+        const Beam beam = frame == 0 ? make_beam(glm::dvec3(0.0)) : aligned_beam();
+        const double s = beam.sigma;
+        // 1.4 sigma x 1.3 sigma, offset from the beam centre, at a depth.
+        const double x0 = 0.3 * s, x1 = 1.7 * s, y0 = -0.2 * s, y1 = 1.1 * s, z0 = 0.37 * s;
+        const double max_psi = std::abs(psi_rectangle(x0, x1, y0, y1, z0, beam.k, s, {0.0, 0.0}));
+        REQUIRE(max_psi > 0);
+        const std::vector<glm::dvec2> grid = disk_grid(0.3, 21);
+        for (int variant = 0; variant < 2; ++variant) {
+            const auto tris = variant == 0 ? flat_plate(beam, x0, x1, y0, y1, z0)
+                                           : flat_plate_fan(beam, x0, x1, y0, y1, z0);
+            const ReferenceAperture ap =
+                make_reference_aperture(tris, beam.p, beam.d, beam.t, beam.b, beam.lambda, s);
+            REQUIRE(ap.triangles.size() == tris.size());
+            double max_err = 0, max_est = 0, min_margin = 1e300;
+            for (const glm::dvec2& xi : grid) {
+                const cd ref = psi_rectangle(x0, x1, y0, y1, z0, beam.k, s, xi);
                 const auto e = psi_with_error(ap, xi);
-                err = std::abs(e.value - ref);
+                const double err = std::abs(e.value - ref);
                 max_est = std::max(max_est, e.error_estimate);
-                // The estimate must bound the actual error (up to the closed
-                // form's own rounding, ~1e-14 of max|psi|).
+                // The closed form's own error is ~1e-15 of max|psi|.
                 min_margin = std::min(min_margin, e.error_estimate + 1e-14 * max_psi - err);
-            } else {
-                err = std::abs(psi(ap, xi) - ref);
+                max_err = std::max(max_err, err);
             }
-            max_err = std::max(max_err, err);
-        }
-        INFO("variant " << variant << ": max error / max|psi| = " << max_err / max_psi
-                        << ", max estimate / max|psi| = " << max_est / max_psi);
-        CHECK(max_err < 1e-6 * max_psi);
-        // What is actually achieved (measured ~3e-15); a regression far above
-        // rounding means the quadrature or the closed form broke.
-        CHECK(max_err < 1e-12 * max_psi);
-        if (variant == 0) {
-            CHECK(min_margin >= 0);
+            INFO("frame " << frame << ", triangulation " << variant
+                          << ": max error / max|psi| = " << max_err / max_psi
+                          << ", max estimate / max|psi| = " << max_est / max_psi);
+            CHECK(max_err < 1e-6 * max_psi);
+            // What is actually achieved (measured 3e-15 exact, 1.4e-14
+            // rotated); far above that, the quadrature or the closed form broke.
+            CHECK(max_err < 1e-12 * max_psi);
             CHECK(max_est < 1e-12 * max_psi);
+            if (frame == 1) {
+                // With exact inputs the estimate bounds the actual error.
+                CHECK(min_margin >= 0);
+            }
         }
     }
 }
 
 TEST_CASE("Reference psi converges at phases of 600 rad across a triangle", "[reference]") {
-    const Beam beam = make_beam(glm::dvec3(0.0));
+    const Beam beam = aligned_beam();  // exact vertices: errors are the quadrature's
     const double s = beam.sigma;
     // A 4 sigma = 100 lambda square centred on the beam: k |xi| times the
     // side is 2 pi 100 |xi|, ~600 rad at |xi| = 0.95 (~850 rad along the diagonal).
@@ -432,10 +444,7 @@ TEST_CASE("Reference psi of a half plane stays within the clipping bound", "[ref
     // The frame is the world's here: vertices 50 sigma = 1250 lambda away in
     // a rotated frame carry rounding of ~eps |v| = 7e-20 m, a phase of
     // ~1e-12 rad, which is a different plate than the closed form's.
-    Beam beam = make_beam(glm::dvec3(0.0));
-    beam.d = glm::dvec3(0, 0, 1);
-    beam.t = glm::dvec3(1, 0, 0);
-    beam.b = glm::dvec3(0, 1, 0);
+    const Beam beam = aligned_beam();
     const double s = beam.sigma, k = beam.k;
     const double big = 50 * s;
     const ReferenceAperture ap =
