@@ -1,5 +1,6 @@
 #include "cli/parse.h"
 
+#include <cerrno>
 #include <cstdlib>
 
 #include "fsdiff/error.h"
@@ -28,6 +29,19 @@ std::pair<int, int> parse_resolution(const std::string& option, const std::strin
         throw Error(Error::Kind::Usage, option + ": expected WIDTHxHEIGHT with integers in [1, " +
                                             std::to_string(kMax) + "], got '" + text + "'");
     return {w, h};
+}
+
+std::uint64_t parse_seed(const std::string& option, const std::string& text) {
+    const std::string expected =
+        option + ": expected an integer in [0, 18446744073709551615], got '" + text + "'";
+    if (text.empty() || text.size() > 20 ||
+        text.find_first_not_of("0123456789") != std::string::npos)
+        throw Error(Error::Kind::Usage, expected);
+    errno = 0;
+    const unsigned long long v = std::strtoull(text.c_str(), nullptr, 10);
+    if (errno == ERANGE)
+        throw Error(Error::Kind::Usage, expected);
+    return static_cast<std::uint64_t>(v);
 }
 
 }  // namespace fsdiff::cli

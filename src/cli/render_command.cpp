@@ -114,7 +114,7 @@ int run_render(const RenderOptions& o, const std::atomic<bool>& cancel) {
     settings.spp = o.spp;
     settings.max_depth = o.max_depth;
     settings.threads = o.threads;
-    settings.seed = o.seed;
+    settings.seed = parse_seed("--seed", o.seed);
     settings.camera = o.camera;
     if (!o.resolution.empty()) {
         const auto [w, h] = parse_resolution("--resolution", o.resolution);
@@ -150,22 +150,33 @@ int run_render(const RenderOptions& o, const std::atomic<bool>& cancel) {
         };
     Image image = render(*scene, settings, &stats, &control);
     bar.finish();
+    if (!o.quiet && stats.invalid_samples > 0)
+        std::fprintf(stderr, "warning: %llu path samples were NaN or infinite and counted as 0\n",
+                     static_cast<unsigned long long>(stats.invalid_samples));
 
+    // All outputs appear together, or none: staged, then renamed. A Ctrl-C
+    // that arrives after the render but before the renames still cancels.
     t0 = clock::now();
     image.metadata.emplace_back("fsdiff:scene", o.scene);
-    write_exr(image, o.output);
+    StagedOutputs staged;
+    staged.add(o.output, [&](const std::string& tmp) { write_exr_file(image, o.output, tmp); });
     if (!o.preview.empty())
-        write_png_preview(image, o.preview, o.exposure);
+        staged.add(o.preview, [&](const std::string& tmp) {
+            write_png_file(image, o.exposure, o.preview, tmp);
+        });
     stats.write_seconds = std::chrono::duration<double>(clock::now() - t0).count();
     if (!o.stats.empty()) {
         const std::string text = stats_json(stats, o);
-        write_atomically(o.stats, [&](const std::string& tmp) {
+        staged.add(o.stats, [&](const std::string& tmp) {
             std::ofstream f(tmp);
             f << text;
             if (!f.flush())
                 throw Error(Error::Kind::Runtime, o.stats + ": cannot write");
         });
     }
+    if (cancel.load())
+        throw Cancelled();
+    staged.commit();
     if (!o.quiet)
         std::fprintf(
             stderr, "wrote %s (%dx%d, %d spp, %.2f s, %.2f Msamples/s)\n", o.output.c_str(),

@@ -13,7 +13,7 @@ struct RenderOptions {
     std::string output;
     std::optional<int> spp, max_depth;
     int threads = 0;
-    std::uint64_t seed = 0;
+    std::string seed = "0";
     std::string resolution;
     std::string camera;
     std::string preview, stats;

@@ -65,15 +65,17 @@ void write_with_oiio(const std::string& path, const std::string& tmp, const OIIO
 
 }  // namespace
 
-void write_exr(const Image& image, const std::string& path) {
+void write_exr_file(const Image& image, const std::string& format_name, const std::string& file) {
     OIIO::ImageSpec spec(image.width, image.height, image.channels(), OIIO::TypeDesc::FLOAT);
     spec.channelnames = image.channel_names;
     spec.attribute("compression", "zip");
     for (const auto& [key, value] : image.metadata)
         spec.attribute(key, value);
-    write_atomically(path, [&](const std::string& tmp) {
-        write_with_oiio(path, tmp, spec, OIIO::TypeDesc::FLOAT, image.pixels.data());
-    });
+    write_with_oiio(format_name, file, spec, OIIO::TypeDesc::FLOAT, image.pixels.data());
+}
+
+void write_exr(const Image& image, const std::string& path) {
+    write_atomically(path, [&](const std::string& tmp) { write_exr_file(image, path, tmp); });
 }
 
 namespace {
@@ -86,7 +88,8 @@ float srgb_encode(float linear) {
 }
 }  // namespace
 
-void write_png_preview(const Image& image, const std::string& path, float exposure_stops) {
+void write_png_file(const Image& image, float exposure_stops, const std::string& format_name,
+                    const std::string& file) {
     const float scale = std::exp2(exposure_stops);
     const int channels = std::min(image.channels(), 3);
     std::vector<unsigned char> bytes(static_cast<std::size_t>(image.width) * image.height * 3);
@@ -97,9 +100,35 @@ void write_png_preview(const Image& image, const std::string& path, float exposu
         }
     OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
     spec.attribute("oiio:ColorSpace", "sRGB");
-    write_atomically(path, [&](const std::string& tmp) {
-        write_with_oiio(path, tmp, spec, OIIO::TypeDesc::UINT8, bytes.data());
-    });
+    write_with_oiio(format_name, file, spec, OIIO::TypeDesc::UINT8, bytes.data());
+}
+
+void write_png_preview(const Image& image, const std::string& path, float exposure_stops) {
+    write_atomically(
+        path, [&](const std::string& tmp) { write_png_file(image, exposure_stops, path, tmp); });
+}
+
+StagedOutputs::~StagedOutputs() {
+    for (const auto& [tmp, path] : staged_) {
+        std::error_code ignore;
+        fs::remove(tmp, ignore);
+    }
+}
+
+void StagedOutputs::add(const std::string& path, const FileWriter& write) {
+    const std::string tmp = temporary_path_for(path);
+    staged_.emplace_back(tmp, path);  // registered first: removed even if write throws
+    write(tmp);
+}
+
+void StagedOutputs::commit() {
+    for (const auto& [tmp, path] : staged_) {
+        std::error_code ec;
+        fs::rename(tmp, path, ec);
+        if (ec)
+            throw Error(Error::Kind::Runtime, path + ": cannot write: " + ec.message());
+    }
+    staged_.clear();
 }
 
 Image read_image(const std::string& path) {

@@ -240,6 +240,7 @@ TEST_CASE("aperture: second moment and the 0th-order peak's curvature", "[diffra
         // little: a small cross term, the same in both.
         CHECK(ap.inverse_peak_covariance[1] ==
               Approx(-hxy / i0).margin(1e-4 * ap.inverse_peak_covariance[0]));
-        CHECK(ap.inverse_peak_covariance[2] == Approx(ap.inverse_peak_covariance[1]).epsilon(1e-12));
+        CHECK(ap.inverse_peak_covariance[2] ==
+              Approx(ap.inverse_peak_covariance[1]).epsilon(1e-12));
     }
 }

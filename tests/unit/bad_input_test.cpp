@@ -112,6 +112,11 @@ TEST_CASE("bad input: outputs that cannot or must not be written", "[cli][inputs
         expect_failure({"render", scene, "-o", dir + "/out.png"}, 2, "expected a .exr file name",
                        out);
         expect_failure({"render", scene}, 2, "--output is required", out);
+        expect_failure({"render", scene, "-o", out, "--seed=-1"}, 2, "--seed: expected an integer",
+                       out);
+        expect_failure({"render", scene, "-o", out, "--seed", "18446744073709551616"}, 2, "--seed",
+                       out);
+        expect_failure({"render", scene, "-o", out, "--seed", "1e23"}, 2, "--seed", out);
         expect_failure({"render", scene, "-o", out, "--bogus"}, 2, "--bogus", out);
         expect_failure({}, 2, "A subcommand is required", out);
     }

@@ -70,11 +70,37 @@ TEST_CASE("cli: render writes the EXR with metadata, the PNG and the stats", "[c
 }
 
 TEST_CASE("cli: the scene's camera is selectable by name", "[cli]") {
+    // valid_small.gltf with a second camera node looking at the quad from elsewhere.
     const std::string dir = temp_dir("cli_camera");
-    const CliResult ok =
-        run_cli({"render", source_path("scenes/cornell_box.gltf"), "-o", dir + "/a.exr", "--camera",
-                 "camera", "--spp", "1", "--resolution", "8x8", "-q"});
-    CHECK(ok.exit_code == 0);
+    std::ifstream in(source_path("tests/inputs/valid_small.gltf"));
+    nlohmann::json j = nlohmann::json::parse(in);
+    j["cameras"].push_back({{"name", "side"},
+                            {"type", "perspective"},
+                            {"perspective", {{"yfov", 0.5}, {"znear", 0.01}}}});
+    j["nodes"].push_back({{"name", "side_node"},
+                          {"camera", 1},
+                          {"translation", {2.5, 0.3, 0.0}},
+                          {"rotation", {0.0, 0.7071067811865476, 0.0, 0.7071067811865476}}});
+    j["scenes"][0]["nodes"].push_back(j["nodes"].size() - 1);
+    const std::string scene = dir + "/two_cameras.gltf";
+    std::ofstream(scene) << j.dump();
+    auto render_with = [&](const std::vector<std::string>& extra, const std::string& name) {
+        std::vector<std::string> args = {"render", scene, "-o",           dir + "/" + name + ".exr",
+                                         "--spp",  "2",   "--resolution", "16x16",
+                                         "-q"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const CliResult r = run_cli(args);
+        INFO(r.output);
+        REQUIRE(r.exit_code == 0);
+        return read_image(dir + "/" + name + ".exr");
+    };
+    const Image first = render_with({}, "default");
+    const Image by_camera_name = render_with({"--camera", "side"}, "side");
+    const Image by_node_name = render_with({"--camera", "side_node"}, "side_node");
+    CHECK(metadata(first, "fsdiff:camera") == "camera");
+    CHECK(metadata(by_camera_name, "fsdiff:camera") == "side");
+    CHECK(by_camera_name.pixels != first.pixels);
+    CHECK(by_node_name.pixels == by_camera_name.pixels);
 }
 
 TEST_CASE("cli: Ctrl-C stops the render cleanly and writes nothing", "[cli]") {
