@@ -93,6 +93,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/support/stats.cpp
       tests/support/scene_builder.cpp
       tests/support/cli_runner.cpp
+      tests/support/fraunhofer_reference.cpp
       tests/unit/rng_test.cpp
       tests/unit/warp_test.cpp
       tests/unit/shader_test.cpp
@@ -104,6 +105,8 @@ if(FSDIFF_BUILD_TESTS)
       tests/unit/determinism_test.cpp
       tests/unit/edge_wave_test.cpp
       tests/unit/aperture_test.cpp
+      tests/unit/fraunhofer_reference_test.cpp
+      tests/unit/lobe_accuracy_test.cpp
       tests/stat/chi2_support_test.cpp
       tests/stat/shader_chi2_test.cpp
       tests/render/furnace_test.cpp

@@ -157,12 +157,14 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
             ok = ok && finite(piece.v[i]);
         }
         const glm::dvec3 n = glm::cross(piece.v[1] - piece.v[0], piece.v[2] - piece.v[0]);
-        if (!ok || !(glm::dot(n, n) > 0.0) || !(glm::dot(n, out.d) < 0.0))
+        // Front faces only; a face within 1e-12 of edge-on has a sign of n.d
+        // that is rounding noise (the side of a box aligned with the beam).
+        if (!ok || !(glm::dot(n, n) > 0.0) || !(glm::dot(n, out.d) < -1e-12 * glm::length(n)))
             continue;  // degenerate or back face
         for (int i = 0; i < 3; ++i) {
             const auto& nn = tri.neighbour_normal[i];
-            // Silhouette: no neighbour, or the neighbour faces away from the beam.
-            piece.silhouette[i] = !nn || !(glm::dot(*nn, out.d) < 0.0);
+            // Silhouette: no neighbour, or the neighbour is not a front face (same test).
+            piece.silhouette[i] = !nn || !(glm::dot(*nn, out.d) < -1e-12 * glm::length(*nn));
             piece.mask_length[i] =
                 glm::length(builder.project(piece.v[(i + 1) % 3]) - builder.project(piece.v[i]));
         }

@@ -102,6 +102,8 @@ ReferenceAperture make_reference_aperture(const std::vector<ReferenceTriangle>& 
 /// psi_plane(0) = (k / 2 pi) 2 sqrt(2 pi) sigma, the psi(0) of an
 /// unobstructed plane: exp(-36) = 2.3e-16 of it at the default R = 12 sigma
 /// (and exp(-R^2 / (2 sigma^2)) = 5e-32 of the power).
+/// Invalid options (orders outside the ranges below, non-positive sizes)
+/// make psi(), psi_with_error() and power() throw std::invalid_argument.
 struct QuadratureOptions {
     int order = 32;                 ///< Gauss-Legendre points per direction, 2..64
     int coarse_order = 24;          ///< for the error estimate, 1..order-1
@@ -125,8 +127,9 @@ struct PsiEstimate {
 /// quadrature. Accuracy at the defaults, measured in
 /// fraunhofer_reference_test.cpp against the closed form for rectangles
 /// (sigma = 25 lambda; k |xi + grad_z| times the triangle size up to
-/// ~850 rad): error 3e-15 of max|psi| with exactly representable vertices,
-/// and at most ~1e-14 of the local |psi| where that is 1e-4 of max|psi|.
+/// ~850 rad): error 3e-15 of max|psi| with exactly representable vertices;
+/// at |xi| = 0.6-0.95 behind a 4 sigma square (|psi| ~1e-6 of max|psi|)
+/// the error is ~1e-15 absolute, below 3e-11 of the local |psi|.
 /// Cost: ~1600 integrand evaluations per piece; ~1 ms per xi for a plate of
 /// ~1.5 sigma at |xi| <= 0.3, ~50 ms at k |K| size ~ 600 rad.
 /// Not included in any estimate: the rounding of the input coordinates

@@ -36,6 +36,22 @@ Beam beam_at(const glm::dvec3& p = glm::dvec3(0.0)) {
     return beam;
 }
 
+// Midpoint rule on the Duffy-collapsed square of every piece (q = u0 +
+// b1 (u1 - u0) + b2 (u2 - u0), b1 = u (1 - w), b2 = u w, d^2q = 2 |S| u du dw):
+// calls f(q, phi_PL(q), weight) at m^2 points per piece.
+template <typename F>
+void integrate_pieces(const Aperture& ap, int m, const F& f) {
+    for (const ProjectedTriangle& t : ap.triangles)
+        for (int i = 0; i < m; ++i)
+            for (int j = 0; j < m; ++j) {
+                const double u = (i + 0.5) / m, w = (j + 0.5) / m;
+                const double b1 = u * (1 - w), b2 = u * w, b0 = 1 - b1 - b2;
+                const glm::dvec2 q = b0 * t.u[0] + b1 * t.u[1] + b2 * t.u[2];
+                const cdouble phi = b0 * t.phi[0] + b1 * t.phi[1] + b2 * t.phi[2];
+                f(q, phi, 2 * t.area * u / (m * m));
+            }
+}
+
 }  // namespace
 
 TEST_CASE("aperture: a plate covering the whole footprint has no lobe", "[diffraction]") {
@@ -148,17 +164,10 @@ TEST_CASE("aperture: power and psi(0) closed forms against quadrature", "[diffra
         const Aperture ap = build_aperture(plate(x0, x1, y0, y1), beam_at(), settings);
         double pl_power = 0;
         cdouble pl_integral = 0;
-        const int m = 60;  // midpoint rule on the barycentric square (Duffy), per piece
-        for (const ProjectedTriangle& t : ap.triangles)
-            for (int i = 0; i < m; ++i)
-                for (int j = 0; j < m; ++j) {
-                    const double u = (i + 0.5) / m, w = (j + 0.5) / m;
-                    const double b1 = u * (1 - w), b2 = u * w, b0 = 1 - b1 - b2;
-                    const cdouble phi = b0 * t.phi[0] + b1 * t.phi[1] + b2 * t.phi[2];
-                    const double jac = 2 * t.area * u / (m * m);
-                    pl_power += std::norm(phi) * jac;
-                    pl_integral += phi * jac;
-                }
+        integrate_pieces(ap, 60, [&](glm::dvec2, cdouble phi, double weight) {
+            pl_power += std::norm(phi) * weight;
+            pl_integral += phi * weight;
+        });
         INFO("max edge " << max_edge << " sigma: " << ap.triangles.size() << " pieces");
         CHECK(ap.power == Approx(pl_power).epsilon(1e-3));  // midpoint rule error ~1/m^2
         CHECK(std::abs(ap.psi0 - ap.k / (2 * M_PI) * pl_integral) < 1e-3 * std::abs(ap.psi0));
@@ -176,16 +185,10 @@ namespace {
 // nothing dropped.
 cdouble pla_field(const Aperture& ap, glm::dvec2 xi, int m = 40) {
     cdouble sum = 0;
-    for (const ProjectedTriangle& t : ap.triangles)
-        for (int i = 0; i < m; ++i)
-            for (int j = 0; j < m; ++j) {
-                const double u = (i + 0.5) / m, w = (j + 0.5) / m;
-                const double b1 = u * (1 - w), b2 = u * w, b0 = 1 - b1 - b2;
-                const glm::dvec2 q = b0 * t.u[0] + b1 * t.u[1] + b2 * t.u[2];
-                const cdouble phi = b0 * t.phi[0] + b1 * t.phi[1] + b2 * t.phi[2];
-                const double phase = -ap.k * glm::dot(xi, q);
-                sum += phi * cdouble(std::cos(phase), std::sin(phase)) * (2 * t.area * u / (m * m));
-            }
+    integrate_pieces(ap, m, [&](glm::dvec2 q, cdouble phi, double weight) {
+        const double phase = -ap.k * glm::dot(xi, q);
+        sum += phi * cdouble(std::cos(phase), std::sin(phase)) * weight;
+    });
     return ap.k / (2 * M_PI) * sum;
 }
 }  // namespace
@@ -199,20 +202,12 @@ TEST_CASE("aperture: second moment and the 0th-order peak's curvature", "[diffra
                 v.z += 0.004 * v.y;
         const Aperture ap = build_aperture(tris, beam_at());
         std::array<cdouble, 4> m{};
-        const int n = 60;
-        for (const ProjectedTriangle& t : ap.triangles)
-            for (int i = 0; i < n; ++i)
-                for (int j = 0; j < n; ++j) {
-                    const double u = (i + 0.5) / n, w = (j + 0.5) / n;
-                    const double b1 = u * (1 - w), b2 = u * w, b0 = 1 - b1 - b2;
-                    const glm::dvec2 q = b0 * t.u[0] + b1 * t.u[1] + b2 * t.u[2];
-                    const cdouble phi = (b0 * t.phi[0] + b1 * t.phi[1] + b2 * t.phi[2]) *
-                                        (2 * t.area * u / (n * n));
-                    m[0] += phi * (q.x * q.x);
-                    m[1] += phi * (q.x * q.y);
-                    m[2] += phi * (q.y * q.x);
-                    m[3] += phi * (q.y * q.y);
-                }
+        integrate_pieces(ap, 60, [&](glm::dvec2 q, cdouble phi, double weight) {
+            m[0] += phi * weight * (q.x * q.x);
+            m[1] += phi * weight * (q.x * q.y);
+            m[2] += phi * weight * (q.y * q.x);
+            m[3] += phi * weight * (q.y * q.y);
+        });
         for (int i = 0; i < 4; ++i) {
             INFO("component " << i);
             CHECK(std::abs(ap.second_moment[i] - m[i]) < 1e-3 * std::abs(m[0]));

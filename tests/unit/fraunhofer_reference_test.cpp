@@ -543,6 +543,7 @@ TEST_CASE("Plancherel: the far-field energy of a rectangle equals the intercepte
         // The truncated integral falls short by about the estimated tail
         // (the estimate's own error is ~1 / (k X (x1 - x0)) of it, < 3 %).
         CHECK(energy < P_A);
+        // (1e-9: the error of the grid quadrature itself, 8 nodes per fringe.)
         CHECK(std::fabs((P_A - energy) - tail) < 0.05 * tail + 1e-9 * P_A);
     }
 }
@@ -554,7 +555,7 @@ TEST_CASE("Reference power: full beam, half plane and rectangles", "[reference]"
         return fsdiff::test::power(make_reference_aperture(
             flat_plate(beam, x0, x1, y0, y1, 0.0), beam.p, beam.d, beam.t, beam.b, beam.lambda, s));
     };
-    const double big = 50 * s;  // triangles 100 sigma wide: clipped at 10 sigma
+    const double big = 50 * s;  // triangles 100 sigma wide: clipped at 12 sigma
     CHECK(std::fabs(power_of(-big, big, -big, big) - 1.0) < 1e-14);
     CHECK(std::fabs(power_of(0.0, big, -big, big) - 0.5) < 1e-14);
     // A strip partly beyond the clip radius, and the offset rectangle.
