@@ -120,8 +120,16 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
         width = *defaults.width;
         height = defaults.height.value_or(0);
     }
-    if (height == 0)  // not given: keep the camera's own aspect ratio
-        height = std::max(1, static_cast<int>(std::lround(width / cam_desc.natural_aspect())));
+    if (height == 0) {  // not given: keep the camera's own aspect ratio
+        const double h = std::round(width / static_cast<double>(cam_desc.natural_aspect()));
+        if (!(h >= 1.0 && h <= kMaxResolution))
+            throw Error(Error::Kind::Usage, "camera '" + cam_desc.name +
+                                                "': its aspect ratio gives an image height of " +
+                                                std::to_string(static_cast<long long>(h)) + " for width " +
+                                                std::to_string(width) +
+                                                "; give --resolution WIDTHxHEIGHT");
+        height = static_cast<int>(h);
+    }
     check_range("spp", spp, 1, kMaxSpp);
     check_range("max-depth", max_depth, 0, kMaxDepth);
     check_range("width", width, 1, kMaxResolution);
