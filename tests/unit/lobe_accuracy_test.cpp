@@ -14,41 +14,46 @@ namespace {
 
 constexpr double kLambda = 500e-9, kSigma = 25 * kLambda;
 
-struct Rect {
-    const char* name;
-    double x0, x1, y0, y1;  // in sigma
-};
-
-// sum |I_lobe - I_exact| / sum I_exact over xi in [-0.3, 0.3]^2, |xi| > 0.05
-// (outside the central peak, whose half width is ~1 / (k sigma) = 0.006).
-double lobe_error(const Rect& r, double max_edge_over_sigma, std::size_t* edges = nullptr) {
-    const double x0 = r.x0 * kSigma, x1 = r.x1 * kSigma, y0 = r.y0 * kSigma, y1 = r.y1 * kSigma;
-    const glm::dvec3 a(x0, y0, 0), b(x1, y0, 0), c(x1, y1, 0), d(x0, y1, 0), n(0, 0, -1);
-    // Facing the beam (+z): clockwise seen from +z; the diagonal a-c is shared.
-    const std::vector<FootprintTriangle> tris = {{{a, d, c}, {std::nullopt, std::nullopt, n}},
-                                                 {{a, c, b}, {n, std::nullopt, std::nullopt}}};
+Beam test_beam() {
     Beam beam;
     beam.d = glm::dvec3(0, 0, 1);
     beam.wavelength_m = kLambda;
     beam.sigma_m = kSigma;
+    return beam;
+}
+
+// A rectangle in the plane z = 0 facing the beam (+z): clockwise seen from
+// +z; the diagonal a-c is shared by the two triangles.
+std::vector<FootprintTriangle> rectangle(double x0, double x1, double y0, double y1) {
+    const glm::dvec3 a(x0, y0, 0), b(x1, y0, 0), c(x1, y1, 0), d(x0, y1, 0), n(0, 0, -1);
+    return {{{a, d, c}, {std::nullopt, std::nullopt, n}},
+            {{a, c, b}, {n, std::nullopt, std::nullopt}}};
+}
+
+// sum |I_lobe - I_exact| / sum I_exact over an n x n grid of xi in
+// [-0.3, 0.3]^2 with |xi| > 0.05 (outside the central peak, whose half width
+// is ~1 / (k sigma) = 0.006). `exact` takes xi in world (x, y) axes.
+template <typename Exact>
+double lobe_error(const std::vector<FootprintTriangle>& tris, const Exact& exact,
+                  double max_edge_over_sigma, int n_grid = 200, std::size_t* edges = nullptr,
+                  double footprint_sigmas = 3.0) {
     ApertureSettings settings;
     settings.max_edge_over_sigma = max_edge_over_sigma;
-    const Aperture ap = build_aperture(tris, beam, settings);
+    settings.footprint_sigmas = footprint_sigmas;
+    const Aperture ap = build_aperture(tris, test_beam(), settings);
     if (edges)
         *edges = ap.edges.size();
     double diff = 0, total = 0;
-    const int n_grid = 200;
     for (int i = 0; i < n_grid; ++i)
         for (int j = 0; j < n_grid; ++j) {
             const glm::dvec2 xi(-0.3 + (i + 0.5) * 0.6 / n_grid, -0.3 + (j + 0.5) * 0.6 / n_grid);
             if (glm::length(xi) < 0.05)
                 continue;
-            // The reference takes xi in the world x, y axes; the lobe in its (t, b) frame.
+            // The lobe is in its (t, b) frame; here t, b are the world x, y up to signs.
             const glm::dvec2 xi_world = xi.x * glm::dvec2(ap.t) + xi.y * glm::dvec2(ap.b);
-            const double exact =
-                std::norm(test::psi_rectangle(x0, x1, y0, y1, 0.0, ap.k, kSigma, xi_world));
-            diff += std::abs(std::norm(lobe_field(ap, xi)) - exact);
-            total += exact;
+            const double e = std::norm(exact(xi_world));
+            diff += std::abs(std::norm(lobe_field(ap, xi)) - e);
+            total += e;
         }
     return diff / total;
 }
@@ -56,16 +61,26 @@ double lobe_error(const Rect& r, double max_edge_over_sigma, std::size_t* edges 
 }  // namespace
 
 TEST_CASE("lobe vs exact Fraunhofer integral: rectangles at sigma = 25 lambda", "[diffraction]") {
+    struct Rect {
+        const char* name;
+        double x0, x1, y0, y1;  // in sigma
+    };
     const Rect rects[] = {{"square plate 1.4 x 1.4 sigma, centred", -0.7, 0.7, -0.7, 0.7},
                           {"rectangle 1.4 x 1.3 sigma, offset", 0.3, 1.7, -0.6, 0.7}};
     for (const Rect& r : rects) {
         SECTION(r.name) {
+            const double x0 = r.x0 * kSigma, x1 = r.x1 * kSigma, y0 = r.y0 * kSigma,
+                         y1 = r.y1 * kSigma;
+            const auto exact = [&](glm::dvec2 xi) {
+                return test::psi_rectangle(x0, x1, y0, y1, 0.0, 2 * M_PI / kLambda, kSigma, xi);
+            };
             // The table in docs/DIFFRACTION.md; the error shrinks with subdivision
             // towards the term S2.9 drops (~3-4 %).
             double previous = 1.0;
             for (double max_edge : {4.0, 1.0, 0.5, 0.25}) {
                 std::size_t edges = 0;
-                const double e = lobe_error(r, max_edge, &edges);
+                const double e =
+                    lobe_error(rectangle(x0, x1, y0, y1), exact, max_edge, 200, &edges);
                 INFO("edges <= " << max_edge << " sigma: " << edges << " edges, error " << 100 * e
                                  << " %");
                 CHECK(e < previous);
@@ -74,5 +89,55 @@ TEST_CASE("lobe vs exact Fraunhofer integral: rectangles at sigma = 25 lambda", 
                     CHECK(e <= 0.05);
             }
         }
+    }
+}
+
+TEST_CASE("lobe vs exact Fraunhofer integral: a slit in a screen", "[diffraction]") {
+    // Two plates far larger than the footprint leave a slit of width 0.8 sigma
+    // along y through the beam centre: only the two slit edges are in the footprint.
+    const double w = 0.8 * kSigma, big = 20 * kSigma;
+    auto screen = rectangle(-big, -w / 2, -big, big);
+    const auto right = rectangle(w / 2, big, -big, big);
+    screen.insert(screen.end(), right.begin(), right.end());
+    const auto exact = [&](glm::dvec2 xi) {
+        const double k = 2 * M_PI / kLambda;
+        return test::psi_rectangle(-big, -w / 2, -big, big, 0.0, k, kSigma, xi) +
+               test::psi_rectangle(w / 2, big, -big, big, 0.0, k, kSigma, xi);
+    };
+    // The slit's edges cross the whole footprint, so they end where it does:
+    // at R_f = 3 sigma the beam amplitude is still e^(-9/4) = 0.1 of its peak
+    // and the cut costs ~3 % (docs/DIFFRACTION.md); at 4 sigma it is gone.
+    std::size_t edges = 0;
+    const double coarse = lobe_error(screen, exact, 0.5, 200, &edges, 3.0);
+    INFO("R_f = 3 sigma, edges <= sigma/2: " << edges << " edges, error " << 100 * coarse << " %");
+    CHECK(edges > 0);
+    CHECK(coarse <= 0.06);
+    const double wide = lobe_error(screen, exact, 0.5, 200, &edges, 4.0);
+    INFO("R_f = 4 sigma, edges <= sigma/2: " << edges << " edges, error " << 100 * wide << " %");
+    CHECK(wide <= 0.03);
+    CHECK(wide < coarse);
+}
+
+TEST_CASE("lobe vs exact Fraunhofer integral: a triangle", "[diffraction]") {
+    const glm::dvec3 a(-0.6 * kSigma, -0.5 * kSigma, 0), b(0.9 * kSigma, -0.2 * kSigma, 0),
+        c(0.1 * kSigma, 0.8 * kSigma, 0);
+    // Clockwise seen from +z, i.e. facing the beam.
+    const std::vector<FootprintTriangle> tri = {{{a, c, b}, {}}};
+    test::ReferenceTriangle rt;
+    rt.v[0] = a;
+    rt.v[1] = c;
+    rt.v[2] = b;
+    const auto ref =
+        test::make_reference_aperture({rt}, glm::dvec3(0), glm::dvec3(0, 0, 1), glm::dvec3(1, 0, 0),
+                                      glm::dvec3(0, 1, 0), kLambda, kSigma);
+    const auto exact = [&](glm::dvec2 xi) { return test::psi(ref, xi); };
+    for (double max_edge : {1.0, 0.5}) {
+        std::size_t edges = 0;
+        const double e = lobe_error(tri, exact, max_edge, 80, &edges);
+        INFO("edges <= " << max_edge << " sigma: " << edges << " edges, error " << 100 * e << " %");
+        if (max_edge <= 0.5)
+            CHECK(e <= 0.05);
+        else
+            CHECK(e <= 0.10);
     }
 }
