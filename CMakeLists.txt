@@ -23,6 +23,7 @@ set(FSDIFF_CORE_SOURCES
     src/core/version.cpp
     src/core/warp.cpp
     src/geometry/embree_scene.cpp
+    src/geometry/edge_adjacency.cpp
     src/render/camera.cpp
     src/render/light.cpp
     src/render/light_sampler.cpp
@@ -98,6 +99,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/unit/warp_test.cpp
       tests/unit/shader_test.cpp
       tests/unit/ray_offset_test.cpp
+      tests/unit/edge_adjacency_test.cpp
       tests/unit/gltf_loader_test.cpp
       tests/unit/cli_test.cpp
       tests/unit/bad_input_test.cpp
