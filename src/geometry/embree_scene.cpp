@@ -91,7 +91,8 @@ static bool valid_ray(const vec3& o, const vec3& d) {
 }
 
 RayHit EmbreeScene::intersect(const vec3& o, const vec3& d, float tfar) const {
-    if (!valid_ray(o, d)) return RayHit{};
+    if (!valid_ray(o, d))
+        return RayHit{};
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRayHit rh;
@@ -112,7 +113,8 @@ RayHit EmbreeScene::intersect(const vec3& o, const vec3& d, float tfar) const {
 }
 
 bool EmbreeScene::occluded(const vec3& o, const vec3& d, float tfar) const {
-    if (!valid_ray(o, d)) return true;
+    if (!valid_ray(o, d))
+        return true;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRay ray;

@@ -65,8 +65,10 @@ class SpotLight final : public Light {
     // ramp's width at 1e-3, which dims narrow spots; fsdiff applies the exact
     // ramp, and a hard edge when the two cones coincide in float.)
     float falloff(float cos_angle) const {
-        if (cos_angle >= cos_inner_) return 1.0f;
-        if (!(cos_angle > cos_outer_)) return 0.0f;
+        if (cos_angle >= cos_inner_)
+            return 1.0f;
+        if (!(cos_angle > cos_outer_))
+            return 0.0f;
         const float ramp = (cos_angle - cos_outer_) / (cos_inner_ - cos_outer_);
         return ramp * ramp;
     }

@@ -125,8 +125,8 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
         if (!(h >= 1.0 && h <= kMaxResolution))
             throw Error(Error::Kind::Usage, "camera '" + cam_desc.name +
                                                 "': its aspect ratio gives an image height of " +
-                                                std::to_string(static_cast<long long>(h)) + " for width " +
-                                                std::to_string(width) +
+                                                std::to_string(static_cast<long long>(h)) +
+                                                " for width " + std::to_string(width) +
                                                 "; give --resolution WIDTHxHEIGHT");
         height = static_cast<int>(h);
     }
