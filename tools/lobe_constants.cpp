@@ -1,4 +1,67 @@
-// lobe_constants: RESULTS_PLACEHOLDER
+// lobe_constants: the lobe normalisation constants of ALGORITHM.md section 5
+// (supplemental S2.34-S2.37), computed independently of src/diffraction.
+//
+//   S1  = int_{R^2} (1 - chi) alpha1^2 d^2zeta,   S2 = int (1 - chi) alpha2^2,
+//   S12 = int (1 - chi) alpha1 alpha2,            chi = exp(-|zeta|^2 / s),
+//   alpha1 = zy / (2 pi |zeta|^2 zx) (cos(zx/2) - sinc(zx/2)),
+//   alpha2 = zy / (2 pi |zeta|^2) sinc(zx/2),
+// for the stated mask s = 6 and for s = 7.8, over disks |zeta| <= R and the
+// whole plane.
+//
+// How.
+// 1. Polar quadrature of the disks (quarter plane times 4; both integrands
+//    are even in zx and zy). Composite Gauss-Legendre in r (panels of width
+//    dr) and, for each r, in theta with panel ends theta_k = acos(k dx / r):
+//    equal steps in zx = r cos(theta), so the oscillation in zx is resolved
+//    and the nodes crowd into the 1/r-wide wedge around the zy axis where
+//    the slowly decaying part of the integrand lives. Error estimate: base
+//    run (16 nodes, dr = 1, dx = pi) against fine run (24 nodes, dr = 1/2,
+//    dx = pi/2); they agree to ~1e-17.
+// 2. Tail, derived analytically. With u = cos(theta) the angular integrals
+//    are J(r) = 2 int_{-1}^{1} sqrt(1-u^2) h(r u) du, h = sinc^2(x/2) or g^2
+//    (g = (cos(x/2) - sinc(x/2))/x = -j1(x/2)/2, int_R g^2 = pi/6,
+//    int_R sinc^2(x/2) = 2 pi, int_{-1}^{1} (sqrt(1-u^2)-1)/u^2 = 2 - pi):
+//      alpha2: J = 4 pi / r - 4 pi / r^2 + oscillatory,
+//      alpha1: J = (pi/3) / r - pi / r^2 + O(r^-4) + oscillatory,
+//    and the radial density is J / (4 pi^2 r), so
+//      int_{|zeta|>R} (1-chi) alpha2^2 = 1/(pi R)    - 1/(2 pi R^2) + O(R^-4),
+//      int_{|zeta|>R} (1-chi) alpha1^2 = 1/(12 pi R) - 1/(8 pi R^2) + O(R^-4)
+//    (the mask is exp(-R^2/s)-close to 1 there). A fit S(R) = Sinf - c/R -
+//    d/R^2 to R = 100, 300, 1000 returns these c and d to 5-7 digits.
+// 3. Independent whole-plane check in Cartesian form: the zy integral at
+//    fixed zx is done in closed form (derivation at i_s() below), leaving a
+//    1/x^3-decaying 1-D integral in zx (Gauss-Legendre panels of pi/2 up to
+//    2 pi 10^4 plus analytic tail).
+// Tests: the closed-form zy integral against direct quadrature (1e-15), and
+// the polar scheme on sinc^2(zx/2) exp(-|zeta|^2/sigma^2), whose integral
+// 2 pi^(3/2) sigma erf(sigma/2) - 4 pi (1 - exp(-sigma^2/4)) is known
+// (relative error 1e-15 for sigma = 30, 100).
+//
+// S12 = 0 exactly: alpha1 is odd in zx (g is odd, zy/|zeta|^2 is even in
+// zx), alpha2 and chi are even, and the integral converges absolutely, so
+// the integrand cancels between zx and -zx on the plane and on every disk.
+// The half plane zx > 0 alone gives -0.0075769 (s = 6), -0.0072415 (s = 7.8).
+//
+// Measured (g++ -O2, ~1.5 min). Quadrature error ~1e-17; the spread of
+// S(R) + tail(R) over R = 100..1000 and the agreement with the Cartesian
+// form are both <= 1e-10, so all digits shown are significant:
+//
+//   s = 6      S1(R)          S2(R)            s = 7.8   S1(R)          S2(R)
+//   R = 10     0.0023596092   0.0943459992               0.0022685761   0.0851210943
+//   R = 30     0.0037726839   0.1141564271               0.0036816506   0.1049315195
+//   R = 100    0.0043513795   0.1214227770               0.0042603462   0.1121978694
+//   R = 300    0.0045246815   0.1235306958               0.0044336483   0.1143057882
+//   R = 1000   0.0045861728   0.1242718096               0.0044951395   0.1150469020
+//   plane      0.0046126588   0.1245899603               0.0045216256   0.1153650527
+//
+// Paper (seed): S1 = 0.0045255, S2 = 0.11488. The stated mask s = 6 misses
+// them by +1.9 % and +8.5 % (and no disk truncation of it fits both: the R
+// that gives S2 = 0.11488, R ~ 33, gives S1 ~ 0.0038). s = 7.8 comes close
+// (-0.09 %, +0.42 %) but not to the printed digits: S1 alone needs
+// s = 7.721, S2 alone s = 7.910; no single Gaussian width gives both.
+//
+// Build: g++ -O2 -std=c++17 tools/lobe_constants.cpp -o /tmp/lobe_constants
+// (standalone, not part of the CMake build).
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -31,7 +94,8 @@ Rule gauss_legendre(int n) {
             dp = n * (z * p1 - p0) / (z * z - 1.0L);
             long double dz = p1 / dp;
             z -= dz;
-            if (std::fabs(static_cast<double>(dz)) < 1e-19) break;
+            if (std::fabs(static_cast<double>(dz)) < 1e-19)
+                break;
         }
         rule.x[i] = static_cast<double>(z);
         rule.w[i] = static_cast<double>(2.0L / ((1.0L - z * z) * dp * dp));
@@ -44,7 +108,8 @@ Rule gauss_legendre(int n) {
 // alpha1 = zy / (2 pi |z|^2) * g(zx),  g(x) = (cos(x/2) - sinc(x/2)) / x
 // alpha2 = zy / (2 pi |z|^2) * sinc(x/2)
 double sinc(double x) {
-    if (std::fabs(x) < 1e-4) return 1.0 - x * x / 6.0;
+    if (std::fabs(x) < 1e-4)
+        return 1.0 - x * x / 6.0;
     return std::sin(x) / x;
 }
 
@@ -78,8 +143,7 @@ double g_fun(double x) {
 // requested radii (each a multiple of dr).
 template <int N, class F>
 std::vector<std::array<double, N>> polar_quarter(const Rule& rr, const Rule& rt, double dr,
-                                                 double dx, const std::vector<double>& radii,
-                                                 F f) {
+                                                 double dx, const std::vector<double>& radii, F f) {
     std::vector<std::array<double, N>> out;
     std::array<long double, N> acc{};
     double rmax = radii.back();
@@ -96,7 +160,8 @@ std::vector<std::array<double, N>> polar_quarter(const Rule& rr, const Rule& rt,
             th_edges.clear();
             long k = static_cast<long>(std::ceil(r / dx));
             th_edges.push_back(kPi / 2);  // x = 0
-            for (long j = 1; j < k; ++j) th_edges.push_back(std::acos(j * dx / r));
+            for (long j = 1; j < k; ++j)
+                th_edges.push_back(std::acos(j * dx / r));
             th_edges.push_back(0.0);  // x = r
             std::array<long double, N> inner{};
             for (size_t e = 0; e + 1 < th_edges.size(); ++e) {
@@ -108,16 +173,20 @@ std::vector<std::array<double, N>> polar_quarter(const Rule& rr, const Rule& rt,
                         double th = 0.5 * (a + b) + 0.5 * (b - a) * rt.x[it];
                         double wt = 0.5 * (b - a) * rt.w[it];
                         std::array<double, N> v = f(r, th);
-                        for (int q = 0; q < N; ++q) inner[q] += wt * v[q];
+                        for (int q = 0; q < N; ++q)
+                            inner[q] += wt * v[q];
                     }
                 }
             }
-            for (int q = 0; q < N; ++q) pan[q] += wr * inner[q];
+            for (int q = 0; q < N; ++q)
+                pan[q] += wr * inner[q];
         }
-        for (int q = 0; q < N; ++q) acc[q] += pan[q];
+        for (int q = 0; q < N; ++q)
+            acc[q] += pan[q];
         while (next < radii.size() && std::fabs(r1 - radii[next]) < 1e-9 * dr) {
             std::array<double, N> o;
-            for (int q = 0; q < N; ++q) o[q] = static_cast<double>(acc[q]);
+            for (int q = 0; q < N; ++q)
+                o[q] = static_cast<double>(acc[q]);
             out.push_back(o);
             ++next;
         }
@@ -192,8 +261,12 @@ Cart cartesian_whole(double s, const Rule& rl) {
 // Analytic tails int_{|zeta|>R} (mask ~ 1 there, exp(-R^2/s) negligible):
 //   S1: 1/(12 pi R) - 1/(8 pi R^2) + O(R^-4)
 //   S2: 1/(pi R)    - 1/(2 pi R^2) + O(R^-4)   (oscillatory remainders)
-double tail1(double R) { return 1.0 / (12.0 * kPi * R) - 1.0 / (8.0 * kPi * R * R); }
-double tail2(double R) { return 1.0 / (kPi * R) - 1.0 / (2.0 * kPi * R * R); }
+double tail1(double R) {
+    return 1.0 / (12.0 * kPi * R) - 1.0 / (8.0 * kPi * R * R);
+}
+double tail2(double R) {
+    return 1.0 / (kPi * R) - 1.0 / (2.0 * kPi * R * R);
+}
 
 // Solve S(R_i) = Sinf - c/R_i - d/R_i^2 for three radii (Cramer).
 void fit3(const double* R, const double* S, double* sinf, double* c, double* d) {
@@ -213,7 +286,8 @@ void fit3(const double* R, const double* S, double* sinf, double* c, double* d) 
     for (int col = 0; col < 3; ++col) {
         double t[3][3];
         for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) t[i][j] = (j == col) ? S[i] : m[i][j];
+            for (int j = 0; j < 3; ++j)
+                t[i][j] = (j == col) ? S[i] : m[i][j];
         res[col] = det3(t) / det;
     }
     *sinf = res[0];
@@ -257,8 +331,8 @@ int main() {
 
     // ---- Main computation: disk-restricted constants by polar quadrature.
     const std::vector<double> radii = {10, 30, 100, 300, 1000};
-    // values: for each mask: S1, S2, H12 (quarter-plane theta in (0, pi/2) of
-    // the cross term, times 2 = half plane zeta_x > 0 ... see below)
+    // values per mask: S1, S2 and H12 = the cross term over the half disk
+    // zeta_x > 0 (2 quarters; the full-disk S12 is 0 by parity).
     auto f = [&masks](double r, double th) {
         double c = std::cos(th), sn = std::sin(th);
         double x = r * c;
@@ -297,9 +371,10 @@ int main() {
         fit3(Rf, S1f, &i1, &c1, &d1);
         fit3(Rf, S2f, &i2, &c2, &d2);
         std::printf("fit S(R) = Sinf - c/R - d/R^2 on R = 100, 300, 1000:\n");
-        std::printf("  S1: Sinf %.10f  c %.7f (analytic 1/(12pi) = %.7f)  d %.5f (-1/(8pi) = "
-                    "%.5f)\n",
-                    i1, c1, 1.0 / (12 * kPi), d1, -1.0 / (8 * kPi));
+        std::printf(
+            "  S1: Sinf %.10f  c %.7f (analytic 1/(12pi) = %.7f)  d %.5f (-1/(8pi) = "
+            "%.5f)\n",
+            i1, c1, 1.0 / (12 * kPi), d1, -1.0 / (8 * kPi));
         std::printf("  S2: Sinf %.10f  c %.7f (analytic 1/pi = %.7f)  d %.5f (-1/(2pi) = %.5f)\n",
                     i2, c2, 1.0 / kPi, d2, -1.0 / (2 * kPi));
         std::printf("Cartesian semi-analytic whole plane (GL24; |GL24-GL16|):\n");
@@ -307,6 +382,28 @@ int main() {
                     std::fabs(ch.s1 - cl.s1), ch.s2, std::fabs(ch.s2 - cl.s2), ch.h12);
         std::printf("  S12 = H12 - H12 = 0 exactly (integrand odd in zeta_x)\n");
         std::printf("  S2/S1 = %.4f\n", ch.s2 / ch.s1);
+    }
+
+    // ---- Which Gaussian width s reproduces each of the paper's constants?
+    // Whole-plane S(s) is monotone decreasing in s; bisection on the
+    // Cartesian form.
+    std::printf("\nWidth s of exp(-|zeta|^2/s) reproducing the paper's whole-plane values:\n");
+    const double paper[2] = {0.0045255, 0.11488};
+    for (int k = 0; k < 2; ++k) {
+        double lo = 6.0, hi = 10.0;
+        for (int it = 0; it < 40; ++it) {
+            double mid = 0.5 * (lo + hi);
+            Cart c = cartesian_whole(mid, g16);
+            double v = (k == 0) ? c.s1 : c.s2;
+            if (v > paper[k])
+                lo = mid;
+            else
+                hi = mid;
+        }
+        double s = 0.5 * (lo + hi);
+        Cart c = cartesian_whole(s, g16);
+        std::printf("  %s = %.7g  needs s = %.4f  (then S1 = %.7f, S2 = %.6f)\n",
+                    k == 0 ? "S1" : "S2", paper[k], s, c.s1, c.s2);
     }
     return 0;
 }
