@@ -20,8 +20,6 @@ using Spectrum = glm::vec3;
 
 constexpr float kPi = 3.14159265358979323846f;
 constexpr float kInvPi = 0.31830988618379067154f;
-constexpr float kInv2Pi = 0.15915494309189533577f;
-constexpr float kInv4Pi = 0.07957747154594766788f;
 
 inline float sqr(float x) {
     return x * x;

@@ -11,9 +11,6 @@ namespace fsdiff {
 vec2 square_to_disk(vec2 u);
 /// Cosine-weighted direction on the +z hemisphere; density cos(theta)/pi.
 vec3 square_to_cosine_hemisphere(vec2 u);
-inline float cosine_hemisphere_pdf(const vec3& w) {
-    return w.z > 0.0f ? w.z * kInvPi : 0.0f;
-}
 /// Uniform direction on the unit sphere; density 1/(4 pi).
 vec3 square_to_uniform_sphere(vec2 u);
 /// Uniform barycentrics (b1, b2) on a triangle (b0 = 1 - b1 - b2); density 1/area.

@@ -9,6 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
+#include <limits>
 #include <set>
 
 #include "fsdiff/render.h"
@@ -128,46 +129,48 @@ void Loader::parse() {
         fail("", "no such file");
     if (fs::is_directory(path_, ec))
         fail("", "is a directory, expected a .gltf or .glb file");
+    // The file is read once; tinygltf parses it from memory.
     std::ifstream in(path_, std::ios::binary);
     if (!in)
         fail("", "cannot be opened for reading");
-    char magic[4] = {0, 0, 0, 0};
-    in.read(magic, 4);
-    const bool binary = in.gcount() == 4 && std::string(magic, 4) == "glTF";
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in.bad())
+        fail("", "cannot be read");
+    if (bytes.size() > std::numeric_limits<unsigned int>::max())
+        fail("", "larger than 4 GiB, which tinygltf cannot parse");
+    const bool binary = bytes.compare(0, 4, "glTF") == 0;
     const std::string ext = fs::path(path_).extension().string();
     if (ext == ".glb" && !binary)
         fail("", "not a binary glTF file (no 'glTF' magic at offset 0)");
-    if (binary) {
-        // tinygltf only says "Invalid glTF binary" for a cut-off file; say what is wrong.
-        std::uint32_t header[2] = {0, 0};
-        in.read(reinterpret_cast<char*>(header), sizeof header);
-        const auto size = fs::file_size(path_, ec);
-        if (in.gcount() == sizeof header && !ec && size < header[1])
-            fail("", "truncated binary glTF: the header declares " + std::to_string(header[1]) +
-                         " bytes, the file has " + std::to_string(size));
-    }
-
-    // The JSON parser inside tinygltf recurses once per nesting level; a
-    // hostile file nested 10^5 deep would overflow the stack. Real glTF
-    // nests a dozen levels.
-    in.clear();
-    in.seekg(0);
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::size_t json_begin = 0, json_size = bytes.size();
     if (binary && bytes.size() >= 20) {  // GLB: 12-byte header, then the JSON chunk
-        std::uint32_t chunk_length = 0;
+        // tinygltf only says "Invalid glTF binary" for a cut-off file; say what is wrong.
+        std::uint32_t declared = 0, chunk_length = 0;
+        std::memcpy(&declared, bytes.data() + 8, 4);
         std::memcpy(&chunk_length, bytes.data() + 12, 4);
+        if (bytes.size() < declared)
+            fail("", "truncated binary glTF: the header declares " + std::to_string(declared) +
+                         " bytes, the file has " + std::to_string(bytes.size()));
         json_begin = 20;
         json_size = std::min<std::size_t>(chunk_length, bytes.size() - 20);
     }
+    // The JSON parser inside tinygltf recurses once per nesting level; a
+    // hostile file nested 10^5 deep would overflow the stack. Real glTF
+    // nests a dozen levels.
     if (json_nesting_depth(bytes.data() + json_begin, json_size) > kMaxJsonDepth)
         fail("", "JSON nested more than " + std::to_string(kMaxJsonDepth) + " levels deep");
 
     tinygltf::TinyGLTF gltf;
     gltf.SetImageLoader(skip_image, nullptr);
     std::string err, warn_text;
-    const bool ok = binary ? gltf.LoadBinaryFromFile(&model_, &err, &warn_text, path_)
-                           : gltf.LoadASCIIFromFile(&model_, &err, &warn_text, path_);
+    // External buffers are found relative to the file (tinygltf wants an absolute directory).
+    const std::string base_dir = fs::absolute(path_).parent_path().string();
+    const auto size = static_cast<unsigned int>(bytes.size());
+    const bool ok =
+        binary ? gltf.LoadBinaryFromMemory(&model_, &err, &warn_text,
+                                           reinterpret_cast<const unsigned char*>(bytes.data()),
+                                           size, base_dir)
+               : gltf.LoadASCIIFromString(&model_, &err, &warn_text, bytes.data(), size, base_dir);
     if (!ok)
         fail("", "not a valid glTF 2.0 file: " + first_lines(err.empty() ? warn_text : err));
 }

@@ -71,25 +71,6 @@ std::optional<int> ExtrasReader::get_int(const std::string& key, int min, int ma
     return static_cast<int>(v->GetNumberAsDouble());
 }
 
-std::optional<double> ExtrasReader::get_number(const std::string& key, double min, double max) {
-    const tinygltf::Value* v = member(key);
-    if (!v)
-        return std::nullopt;
-    const double x = v->IsNumber() ? v->GetNumberAsDouble() : 0.0;
-    if (!v->IsNumber() || !std::isfinite(x) || x < min || x > max)
-        fail(key, "expected a number " + range_text(min, max) + ", got " + describe(*v));
-    return x;
-}
-
-std::optional<bool> ExtrasReader::get_bool(const std::string& key) {
-    const tinygltf::Value* v = member(key);
-    if (!v)
-        return std::nullopt;
-    if (!v->IsBool())
-        fail(key, "expected true or false, got " + describe(*v));
-    return v->Get<bool>();
-}
-
 std::optional<std::string> ExtrasReader::get_choice(const std::string& key,
                                                     const std::vector<std::string>& choices) {
     const tinygltf::Value* v = member(key);

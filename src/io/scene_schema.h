@@ -22,10 +22,7 @@ class ExtrasReader {
     /// ignored). `path` is the JSON path of `extras`, e.g. "scenes[0].extras".
     ExtrasReader(std::string file, std::string path, const tinygltf::Value& extras);
 
-    bool present() const { return object_ != nullptr; }
     std::optional<int> get_int(const std::string& key, int min, int max);
-    std::optional<double> get_number(const std::string& key, double min, double max);
-    std::optional<bool> get_bool(const std::string& key);
     /// A string that must be one of `choices`.
     std::optional<std::string> get_choice(const std::string& key,
                                           const std::vector<std::string>& choices);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "diffraction/aperture.h"
+#include "tests/support/diffraction_shapes.h"
 
 using namespace fsdiff;
 using namespace fsdiff::diffraction;
@@ -12,20 +13,6 @@ namespace {
 
 constexpr double kLambda = 500e-9;
 constexpr double kSigma = 25 * kLambda;
-
-// A rectangle [x0, x1] x [y0, y1] in the plane z = z0 of the frame of
-// beam direction +z, facing the beam (normal -z), as two triangles whose
-// shared diagonal is interior.
-std::vector<FootprintTriangle> plate(double x0, double x1, double y0, double y1,
-                                     const glm::dvec3& offset = glm::dvec3(0.0)) {
-    const glm::dvec3 a = offset + glm::dvec3(x0, y0, 0), b = offset + glm::dvec3(x1, y0, 0),
-                     c = offset + glm::dvec3(x1, y1, 0), d = offset + glm::dvec3(x0, y1, 0);
-    const glm::dvec3 n(0, 0, -1);
-    // Clockwise seen from +z (the beam's side): normal -z, facing the beam.
-    FootprintTriangle t1{{a, d, c}, {std::nullopt, std::nullopt, n}};  // edge c->a is the diagonal
-    FootprintTriangle t2{{a, c, b}, {n, std::nullopt, std::nullopt}};  // edge a->c is the diagonal
-    return {t1, t2};
-}
 
 Beam beam_at(const glm::dvec3& p = glm::dvec3(0.0)) {
     Beam beam;
@@ -55,17 +42,19 @@ void integrate_pieces(const Aperture& ap, int m, const F& f) {
 }  // namespace
 
 TEST_CASE("aperture: a plate covering the whole footprint has no lobe", "[diffraction]") {
-    const Aperture ap =
-        build_aperture(plate(-5 * kSigma, 5 * kSigma, -5 * kSigma, 5 * kSigma), beam_at());
+    const Aperture ap = build_aperture(
+        test::facing_rectangle(-5 * kSigma, 5 * kSigma, -5 * kSigma, 5 * kSigma), beam_at());
     CHECK(ap.empty());
     CHECK(ap.power == 0.0);
     // Nothing in the footprint at all: also empty.
-    CHECK(build_aperture(plate(10 * kSigma, 12 * kSigma, 0, kSigma), beam_at()).empty());
+    CHECK(build_aperture(test::facing_rectangle(10 * kSigma, 12 * kSigma, 0, kSigma), beam_at())
+              .empty());
     CHECK(lobe_density_xi(ap, glm::dvec2(0.1, 0.0)) == 0.0);
 }
 
 TEST_CASE("aperture: half plane through the beam centre", "[diffraction]") {
-    const Aperture ap = build_aperture(plate(0.0, 6 * kSigma, -6 * kSigma, 6 * kSigma), beam_at());
+    const Aperture ap =
+        build_aperture(test::facing_rectangle(0.0, 6 * kSigma, -6 * kSigma, 6 * kSigma), beam_at());
     REQUIRE_FALSE(ap.empty());
     // Only the edge x = 0 lies in the footprint; every piece of it has
     // outward normal -x and carries the mask of the whole (projected) edge.
@@ -94,11 +83,12 @@ TEST_CASE("aperture: half plane through the beam centre", "[diffraction]") {
 TEST_CASE("aperture: the lobe does not depend on where the scene is, or how triangles are listed",
           "[diffraction]") {
     const double x0 = 0.3 * kSigma, x1 = 1.7 * kSigma, y0 = -0.6 * kSigma, y1 = 0.7 * kSigma;
-    const Aperture here = build_aperture(plate(x0, x1, y0, y1), beam_at());
+    const Aperture here = build_aperture(test::facing_rectangle(x0, x1, y0, y1), beam_at());
     const glm::dvec3 far(1e4, -2e4, 3e3);
-    const Aperture there = build_aperture(plate(x0, x1, y0, y1, far), beam_at(far));
+    const Aperture there =
+        build_aperture(test::facing_rectangle(x0, x1, y0, y1, far), beam_at(far));
     // The same plate with its triangles' vertices rotated and the list reversed.
-    auto shuffled = plate(x0, x1, y0, y1);
+    auto shuffled = test::facing_rectangle(x0, x1, y0, y1);
     std::reverse(shuffled.begin(), shuffled.end());
     for (auto& t : shuffled) {
         std::rotate(t.v.begin(), t.v.begin() + 1, t.v.end());
@@ -124,7 +114,7 @@ TEST_CASE("aperture: the lobe does not depend on where the scene is, or how tria
 
 TEST_CASE("aperture: back faces, degenerate and non-finite triangles are ignored",
           "[diffraction]") {
-    auto tris = plate(0.2 * kSigma, 1.2 * kSigma, -0.5 * kSigma, 0.5 * kSigma);
+    auto tris = test::facing_rectangle(0.2 * kSigma, 1.2 * kSigma, -0.5 * kSigma, 0.5 * kSigma);
     const Aperture base = build_aperture(tris, beam_at());
     auto more = tris;
     FootprintTriangle back = tris[0];
@@ -161,7 +151,8 @@ TEST_CASE("aperture: power and psi(0) closed forms against quadrature", "[diffra
     for (double max_edge : {1.0, 0.5, 0.25, 0.125}) {
         ApertureSettings settings;
         settings.max_edge_over_sigma = max_edge;
-        const Aperture ap = build_aperture(plate(x0, x1, y0, y1), beam_at(), settings);
+        const Aperture ap =
+            build_aperture(test::facing_rectangle(x0, x1, y0, y1), beam_at(), settings);
         double pl_power = 0;
         cdouble pl_integral = 0;
         integrate_pieces(ap, 60, [&](glm::dvec2, cdouble phi, double weight) {
@@ -196,7 +187,7 @@ cdouble pla_field(const Aperture& ap, glm::dvec2 xi, int m = 40) {
 TEST_CASE("aperture: second moment and the 0th-order peak's curvature", "[diffraction]") {
     SECTION("M against quadrature, offset rectangle with a depth phase") {
         // Tilt the plate slightly so amplitudes are complex.
-        auto tris = plate(0.3 * kSigma, 1.7 * kSigma, -0.6 * kSigma, 0.7 * kSigma);
+        auto tris = test::facing_rectangle(0.3 * kSigma, 1.7 * kSigma, -0.6 * kSigma, 0.7 * kSigma);
         for (auto& t : tris)
             for (auto& v : t.v)
                 v.z += 0.004 * v.y;
@@ -217,7 +208,8 @@ TEST_CASE("aperture: second moment and the 0th-order peak's curvature", "[diffra
         // Centred, real amplitudes, point-symmetric: grad psi(0) = 0, so B.3's
         // approximation is exact.
         const Aperture ap = build_aperture(
-            plate(-0.8 * kSigma, 0.8 * kSigma, -0.8 * kSigma, 0.8 * kSigma), beam_at());
+            test::facing_rectangle(-0.8 * kSigma, 0.8 * kSigma, -0.8 * kSigma, 0.8 * kSigma),
+            beam_at());
         const double h = 2e-4;
         auto intensity = [&](double x, double y) {
             return std::norm(pla_field(ap, glm::dvec2(x, y)));

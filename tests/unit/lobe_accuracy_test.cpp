@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "diffraction/aperture.h"
+#include "tests/support/diffraction_shapes.h"
 #include "tests/support/fraunhofer_reference.h"
 
 using namespace fsdiff;
@@ -20,14 +21,6 @@ Beam test_beam() {
     beam.wavelength_m = kLambda;
     beam.sigma_m = kSigma;
     return beam;
-}
-
-// A rectangle in the plane z = 0 facing the beam (+z): clockwise seen from
-// +z; the diagonal a-c is shared by the two triangles.
-std::vector<FootprintTriangle> rectangle(double x0, double x1, double y0, double y1) {
-    const glm::dvec3 a(x0, y0, 0), b(x1, y0, 0), c(x1, y1, 0), d(x0, y1, 0), n(0, 0, -1);
-    return {{{a, d, c}, {std::nullopt, std::nullopt, n}},
-            {{a, c, b}, {n, std::nullopt, std::nullopt}}};
 }
 
 // sum |I_lobe - I_exact| / sum I_exact over an n x n grid of xi in
@@ -79,8 +72,8 @@ TEST_CASE("lobe vs exact Fraunhofer integral: rectangles at sigma = 25 lambda", 
             double previous = 1.0;
             for (double max_edge : {4.0, 1.0, 0.5, 0.25}) {
                 std::size_t edges = 0;
-                const double e =
-                    lobe_error(rectangle(x0, x1, y0, y1), exact, max_edge, 200, &edges);
+                const double e = lobe_error(test::facing_rectangle(x0, x1, y0, y1), exact, max_edge,
+                                            200, &edges);
                 INFO("edges <= " << max_edge << " sigma: " << edges << " edges, error " << 100 * e
                                  << " %");
                 CHECK(e < previous);
@@ -96,8 +89,8 @@ TEST_CASE("lobe vs exact Fraunhofer integral: a slit in a screen", "[diffraction
     // Two plates far larger than the footprint leave a slit of width 0.8 sigma
     // along y through the beam centre: only the two slit edges are in the footprint.
     const double w = 0.8 * kSigma, big = 20 * kSigma;
-    auto screen = rectangle(-big, -w / 2, -big, big);
-    const auto right = rectangle(w / 2, big, -big, big);
+    auto screen = test::facing_rectangle(-big, -w / 2, -big, big);
+    const auto right = test::facing_rectangle(w / 2, big, -big, big);
     screen.insert(screen.end(), right.begin(), right.end());
     const auto exact = [&](glm::dvec2 xi) {
         const double k = 2 * M_PI / kLambda;

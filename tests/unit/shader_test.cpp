@@ -37,6 +37,17 @@ vec3 spherical(double theta_deg, double phi) {
                 static_cast<float>(std::sin(t) * std::sin(phi)), static_cast<float>(std::cos(t)));
 }
 
+// Two random directions on the same side of the surface (the side alternating
+// with `i`), polar angles below max_theta_deg.
+std::pair<vec3, vec3> same_side_pair(Rng& rng, double max_theta_deg, int i) {
+    const float side = i % 2 ? 1.0f : -1.0f;
+    vec3 a = spherical(max_theta_deg * rng.uniform_double(), 2.0 * kPiD * rng.uniform_double());
+    vec3 b = spherical(max_theta_deg * rng.uniform_double(), 2.0 * kPiD * rng.uniform_double());
+    a.z *= side;
+    b.z *= side;
+    return {a, b};
+}
+
 // Incident directions: normal, oblique, near-grazing, and two from the back.
 std::vector<vec3> test_wos() {
     std::vector<vec3> wos;
@@ -235,12 +246,8 @@ TEST_CASE("eval is reciprocal for lambert and conductor", "[shader]") {
         double worst = 0.0;
         int nonzero = 0;
         for (int i = 0; i < 2000; ++i) {
-            // Both directions on one side, that side chosen at random.
-            const float side = i % 2 ? 1.0f : -1.0f;
-            vec3 a = spherical(89.5 * rng.uniform_double(), 2.0 * kPiD * rng.uniform_double());
-            vec3 b = spherical(89.5 * rng.uniform_double(), 2.0 * kPiD * rng.uniform_double());
-            a.z *= side;
-            b.z *= side;
+            // Both directions on one side, alternating between the sides.
+            const auto [a, b] = same_side_pair(rng, 89.5, i);
             const Spectrum fab = bsdf->eval(a, b) / std::abs(b.z);
             const Spectrum fba = bsdf->eval(b, a) / std::abs(a.z);
             nonzero += !is_black(fab);
@@ -265,11 +272,7 @@ TEST_CASE("conductor eval and pdf match the textbook GGX formulas", "[shader]") 
         };
         double worst_eval = 0.0, worst_pdf = 0.0;
         for (int i = 0; i < 2000; ++i) {
-            const float side = i % 2 ? 1.0f : -1.0f;
-            vec3 wo = spherical(85.0 * rng.uniform_double(), 2.0 * kPiD * rng.uniform_double());
-            vec3 wi = spherical(85.0 * rng.uniform_double(), 2.0 * kPiD * rng.uniform_double());
-            wo.z *= side;
-            wi.z *= side;
+            const auto [wo, wi] = same_side_pair(rng, 85.0, i);
             // The upper-hemisphere configuration (the shader mirrors the back side).
             const dvec3 o(wo.x, wo.y, std::abs(wo.z)), in(wi.x, wi.y, std::abs(wi.z));
             const dvec3 h = glm::normalize(o + in);
