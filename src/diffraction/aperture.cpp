@@ -8,13 +8,16 @@ namespace {
 
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 
-// A piece during subdivision: local 3D vertices (relative to p) and, per
-// edge i (v[i] -> v[i+1]), whether it lies on a silhouette edge and the
-// projected length of that whole geometric edge (for the mask).
+// A piece during subdivision: local 3D vertices (relative to p), the depth
+// gradient of its face and, per edge i (v[i] -> v[i+1]), whether it lies on
+// an edge that carries a wave (a silhouette, or a crease between front faces
+// of different slope) and the projected length of that whole geometric edge
+// (for the mask).
 struct Piece {
     std::array<glm::dvec3, 3> v;
     std::array<bool, 3> silhouette;
     std::array<double, 3> mask_length;
+    glm::dvec2 slope{0.0};
 };
 
 struct Builder {
@@ -28,12 +31,12 @@ struct Builder {
     }
     double depth(const glm::dvec3& x) const { return glm::dot(out.d, x); }
 
-    cdouble amplitude(const glm::dvec3& x) const {
+    // The beam amplitude on the aperture plane; the depth phase enters per
+    // direction, in edge_wave (edge_wave.h).
+    double amplitude(const glm::dvec3& x) const {
         const glm::dvec2 q = project(x);
         const double s = out.sigma;
-        const double mag = std::exp(-glm::dot(q, q) / (4.0 * s * s)) / std::sqrt(kTwoPi * s * s);
-        const double phase = -out.k * depth(x);
-        return mag * cdouble(std::cos(phase), std::sin(phase));
+        return std::exp(-glm::dot(q, q) / (4.0 * s * s)) / std::sqrt(kTwoPi * s * s);
     }
 
     // Smallest distance from the origin to the projected triangle.
@@ -61,15 +64,10 @@ struct Builder {
             u[i] = project(piece.v[i]);
         if (distance_to_origin(u) > radius)
             return;  // outside the footprint: weight < exp(-R_f^2/(4 sigma^2))
-        double longest = 0.0, steepest = 0.0;
-        for (int i = 0; i < 3; ++i) {
+        double longest = 0.0;
+        for (int i = 0; i < 3; ++i)
             longest = std::max(longest, glm::length(u[(i + 1) % 3] - u[i]));
-            steepest = std::max(steepest,
-                                out.k * std::abs(depth(piece.v[(i + 1) % 3]) - depth(piece.v[i])));
-        }
-        const bool too_long = longest > settings.max_edge_over_sigma * out.sigma;
-        const bool too_steep = steepest > settings.max_phase_step;
-        if ((too_long || too_steep) && depth_left > 0) {
+        if (longest > settings.max_edge_over_sigma * out.sigma && depth_left > 0) {
             split(piece, depth_left - 1);
             return;
         }
@@ -82,17 +80,20 @@ struct Builder {
         // Outer halves keep their edge's flags; edges inside the parent are interior.
         add({{p.v[0], m01, m20},
              {p.silhouette[0], false, p.silhouette[2]},
-             {p.mask_length[0], 0, p.mask_length[2]}},
+             {p.mask_length[0], 0, p.mask_length[2]},
+             p.slope},
             depth_left);
         add({{m01, p.v[1], m12},
              {p.silhouette[0], p.silhouette[1], false},
-             {p.mask_length[0], p.mask_length[1], 0}},
+             {p.mask_length[0], p.mask_length[1], 0},
+             p.slope},
             depth_left);
         add({{m20, m12, p.v[2]},
              {false, p.silhouette[1], p.silhouette[2]},
-             {0, p.mask_length[1], p.mask_length[2]}},
+             {0, p.mask_length[1], p.mask_length[2]},
+             p.slope},
             depth_left);
-        add({{m01, m12, m20}, {false, false, false}, {0, 0, 0}}, depth_left);
+        add({{m01, m12, m20}, {false, false, false}, {0, 0, 0}, p.slope}, depth_left);
     }
 
     void emit(const Piece& piece, const std::array<glm::dvec2, 3>& u) {
@@ -121,10 +122,18 @@ struct Builder {
             e.a = tri.phi[from];
             e.b = tri.phi[to];
             e.mask_length = std::max(piece.mask_length[i], glm::length(e.e));
+            e.z = 0.5 * (depth(piece.v[from]) + depth(piece.v[to]));
+            e.g = piece.slope;
             out.edges.push_back(e);
         }
     }
 };
+
+// Depth gradient of the plane with normal n: z = g.q + const, n.d != 0.
+glm::dvec2 slope_of(const glm::dvec3& n, const Aperture& frame) {
+    const double nd = glm::dot(n, frame.d);
+    return {-glm::dot(n, frame.t) / nd, -glm::dot(n, frame.b) / nd};
+}
 
 bool finite(const glm::dvec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
@@ -161,10 +170,16 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
         // that is rounding noise (the side of a box aligned with the beam).
         if (!ok || !(glm::dot(n, n) > 0.0) || !(glm::dot(n, out.d) < -1e-12 * glm::length(n)))
             continue;  // degenerate or back face
+        piece.slope = slope_of(n, out);
         for (int i = 0; i < 3; ++i) {
             const auto& nn = tri.neighbour_normal[i];
-            // Silhouette: no neighbour, or the neighbour is not a front face (same test).
-            piece.silhouette[i] = !nn || !(glm::dot(*nn, out.d) < -1e-12 * glm::length(*nn));
+            // Silhouette: no neighbour, or the neighbour is not a front face
+            // (same test). A crease between front faces of different slope
+            // carries a wave from each face (edge_wave.h).
+            const bool front_neighbour = nn && glm::dot(*nn, out.d) < -1e-12 * glm::length(*nn);
+            piece.silhouette[i] =
+                !front_neighbour ||
+                glm::length(slope_of(*nn, out) - piece.slope) > settings.crease_slope_tolerance;
             piece.mask_length[i] =
                 glm::length(builder.project(piece.v[(i + 1) % 3]) - builder.project(piece.v[i]));
         }

@@ -11,10 +11,12 @@
 // arriving path segment travels). A point x projects to
 // q = (t.(x-p), b.(x-p)) with depth z = d.(x-p), metres.
 // Beam amplitude (unit power): phi(q) = exp(-|q|^2 / (4 sigma^2)) / sqrt(2 pi sigma^2), m^-1.
-// Vertex amplitudes include the depth phase: phi(u) exp(-i k z(u)) (S1.13).
-// Unlike the paper's reference code we do not also attenuate by
-// exp(-z^2/(4 sigma^2)): the beam's profile does not change over the
-// obstacle's depth in the model of S1, and the depth already enters as phase.
+// Vertex amplitudes are phi(u), real: the depth phase exp(i k c(xi) z) of
+// edge_wave.h depends on the direction and is integrated along each edge
+// exactly (the seed's S1.13 writes exp(-i k z) into the vertex amplitudes:
+// docs/DIFFRACTION.md says why fsdiff does not). Unlike the paper's
+// reference code we do not attenuate by exp(-z^2/(4 sigma^2)): the beam's
+// profile does not change over the obstacle's depth in the model of S1.
 #pragma once
 
 #include <array>
@@ -47,19 +49,20 @@ struct Beam {
 struct ApertureSettings {
     double footprint_sigmas = 3.0;     ///< R_f / sigma
     double max_edge_over_sigma = 1.0;  ///< PLA: projected edges at most this many sigma
-    /// Largest depth-phase step k |dz| along an edge of a piece, rad: linear
-    /// interpolation of exp(-i k z) is poor beyond ~1 rad (docs/DIFFRACTION.md).
-    double max_phase_step = 1.0;
     /// Splits (each into 4) allowed once a piece is no larger than the
     /// footprint; a larger triangle first gets the splits that bring it
     /// down to that size, pieces outside the footprint being dropped.
     int max_subdivision_depth = 5;
+    /// An edge between two front faces whose depth gradients differ by more
+    /// than this (dimensionless) is a crease and emitted once per face; below
+    /// it the pair would cancel to a relative ~|xi| |dg| / 2 and is dropped.
+    double crease_slope_tolerance = 0.02;
 };
 
 /// A projected (sub)triangle: vertices in the aperture plane and amplitudes.
 struct ProjectedTriangle {
     std::array<glm::dvec2, 3> u;
-    std::array<cdouble, 3> phi;  ///< phi(u) exp(-i k z(u)), m^-1
+    std::array<cdouble, 3> phi;  ///< phi(u), m^-1 (real; no depth phase, see above)
     double area = 0;             ///< |S|, m^2
 };
 
@@ -67,7 +70,7 @@ struct Aperture {
     glm::dvec3 t{1, 0, 0}, b{0, 1, 0}, d{0, 0, 1};  ///< the frame, world vectors
     double k = 0, sigma = 0;
     std::vector<ProjectedTriangle> triangles;  ///< kept pieces of front faces
-    std::vector<EdgePiece> edges;              ///< silhouette pieces, oriented outwards
+    std::vector<EdgePiece> edges;  ///< silhouette (and crease) pieces, oriented outwards
     /// Power the obstacle intercepts under the PLA, P_A = sum_t int |phi_PL|^2 (S2.32); unit-power
     /// beam.
     double power = 0;

@@ -1,5 +1,6 @@
 #include "diffraction/edge_wave.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace fsdiff::diffraction {
@@ -54,13 +55,27 @@ double alpha2(double zx, double zy) {
     return zy / (kTwoPi * r2) * sinc(0.5 * zx);
 }
 
+double depth_phase_factor(glm::dvec2 xi) {
+    const double r2 = glm::dot(xi, xi);
+    return r2 / (1.0 + std::sqrt(std::max(0.0, 1.0 - r2)));
+}
+
 MaskedAlphas masked_alphas(double zx, double zy, double mask_scale) {
+    return masked_alphas_sloped(zx, zy, mask_scale, std::hypot(zx, zy));
+}
+
+MaskedAlphas masked_alphas_sloped(double zx, double zy, double mask_scale, double direct_radius) {
     MaskedAlphas out;
     const double r = std::hypot(zx, zy);
     if (!(r > 0.0) || !std::isfinite(r))
-        return out;  // zeta = 0: no defined limit; 0
+        return out;  // zeta' = 0: no defined limit; 0
     // sqrt(1 - chi(s r)) / r = s * mask_over_radius((s r)^2): finite at r -> 0.
-    const double mask_over_r = mask_scale * mask_over_radius((mask_scale * r) * (mask_scale * r));
+    // The other peak's mask is the larger chi only when its radius is the
+    // smaller one, so its quotient by r stays finite too.
+    const double s = mask_scale;
+    const double rd = std::min(direct_radius, r);
+    const double mask_over_r = rd < r ? std::sqrt(-std::expm1(-(s * rd) * (s * rd) / 6.0)) / r
+                                      : s * mask_over_radius((s * r) * (s * r));
     const double common = (zy / r) * mask_over_r / kTwoPi;  // zeta_y / (2 pi |zeta|^2) * mask
     out.alpha1 = common * cos_minus_sinc_over_x(zx);
     out.alpha2 = common * sinc(0.5 * zx);
@@ -72,17 +87,19 @@ cdouble edge_wave(const EdgePiece& edge, glm::dvec2 xi, double k, bool remove_ze
     if (!(len > 0.0))
         return 0.0;
     const glm::dvec2 m(edge.e.y / len, -edge.e.x / len);
-    const double zx = k * glm::dot(edge.e, xi);
-    const double zy = k * len * glm::dot(m, xi);
+    const double c = depth_phase_factor(xi);
+    const glm::dvec2 xs = xi - c * edge.g;  // the face-shifted direction xi'
+    const double zx = k * glm::dot(edge.e, xs);
+    const double zy = k * len * glm::dot(m, xs);
     const double scale = edge.mask_length > len ? edge.mask_length / len : 1.0;
     MaskedAlphas al;
     if (remove_zeroth_order) {
-        al = masked_alphas(zx, zy, scale);
+        al = masked_alphas_sloped(zx, zy, scale, k * len * glm::length(xi));
     } else {
         al.alpha1 = alpha1(zx, zy);
         al.alpha2 = alpha2(zx, zy);
     }
-    const double phase = -k * glm::dot(xi, edge.v);
+    const double phase = k * (c * edge.z - glm::dot(xi, edge.v));
     const cdouble shift(std::cos(phase), std::sin(phase));
     const cdouble bracket =
         (edge.a - edge.b) * al.alpha1 + cdouble(0.0, 1.0) * (0.5 * (edge.a + edge.b)) * al.alpha2;

@@ -18,9 +18,33 @@
 // with (S2.20, S2.21), sinc(x) = sin(x)/x,
 //     alpha1(zeta) = zeta_y / (2 pi |zeta|^2 zeta_x) (cos(zeta_x/2) - sinc(zeta_x/2))
 //     alpha2(zeta) = zeta_y / (2 pi |zeta|^2) sinc(zeta_x/2).
+//
+// Depth phase. The beam travels along +d with constant phase on the
+// aperture plane, so a point at depth z (m, positive downstream) carries
+// exp(+i k z), and the outgoing kernel exp(-i k omega.x) gives a point
+// q + z d of the obstacle the phase -k (xi.q - c z), c = 1 - cos(theta_o)
+// = 1 - sqrt(1 - |xi|^2) (docs/DIFFRACTION.md: the seed's exp(-i k z) has
+// the opposite sign). On a planar face z = z_v + g.(q - v), so the face's
+// transform is exp(i k c z_v) times the transform of its projection at the
+// shifted direction xi' = xi - c g, exactly; applying the divergence
+// theorem (S2.9) with xi' instead of xi, every edge of the face is the edge
+// wave of the flat case evaluated at xi', with the phase k (c z_v - xi.v):
+//     psi_j(xi) = k |e|^2 exp(i k (c z_v - xi.v)) [(a - b) alpha1(zeta') + i (a + b)/2
+//     alpha2(zeta')], zeta' = (k e.xi', k |e| m.xi').
+// a and b are then the beam amplitudes without any depth phase. Forward
+// (xi -> 0) c -> |xi|^2 / 2 and the depth drops out: the edge casts the
+// shadow of its projection. An edge between two front faces of different
+// slope no longer cancels, and is emitted once for each face.
+//
 // The 0th-order part is removed by the mask sqrt(1 - chi), chi = exp(-|zeta|^2/6)
 // (S2.23-S2.26), evaluated for the *geometric* edge the piece was cut from:
-// its canonical radius is |zeta| * (mask_length / |e|). A mask per piece
+// its canonical radius is |zeta| * (mask_length / |e|). A sloped face has a
+// second stationary direction, xi' = 0 (its specular direction, forward when
+// the face is inclined by more than 45 degrees), where the divergence
+// theorem's 1/|xi'|^2 diverges; that peak is the face's reflection, which
+// the surface's BSDF renders, so it is masked as well:
+//     mask = sqrt(1 - max(chi(s |zeta|), chi(s |zeta'|))),
+// which is the single mask wherever zeta' ~ zeta (near the forward direction). A mask per piece
 // would widen with every subdivision and remove real diffracted light
 // (ALGORITHM.md section 4), so a piece carries the length of its parent.
 //
@@ -44,7 +68,15 @@ struct EdgePiece {
     glm::dvec2 e{0.0};         ///< edge vector, m; outward normal (e_y, -e_x)/|e|
     cdouble a{0.0}, b{0.0};    ///< beam amplitude at v - e/2 and v + e/2, m^-1
     double mask_length = 0.0;  ///< length of the geometric edge it was cut from, m (>= |e|)
+    double z = 0.0;            ///< depth d.(x - p) of the midpoint, m
+    /// Depth gradient of the face the piece bounds, z = z_v + g.(q - v) on
+    /// the face (dimensionless; 0 for a face orthogonal to d).
+    glm::dvec2 g{0.0};
 };
+
+/// c(xi) = 1 - sqrt(1 - |xi|^2) without cancellation (|xi|^2 / 2 for small
+/// |xi|); continued as |xi|^2 for |xi| >= 1, where nothing propagates.
+double depth_phase_factor(glm::dvec2 xi);
 
 /// (cos(x/2) - sinc(x/2)) / x, odd in x, -x/12 + x^3/480 - ... near 0.
 double cos_minus_sinc_over_x(double x);
@@ -63,6 +95,10 @@ struct MaskedAlphas {
 /// evaluated at canonical radius mask_scale * |zeta| (mask_scale >= 1 for a
 /// piece of a longer edge, 1 for a whole edge). Finite for all finite input.
 MaskedAlphas masked_alphas(double zx, double zy, double mask_scale = 1.0);
+/// The same at the face-shifted canonical point zeta' = (zx, zy) of a sloped
+/// face, with the mask max(chi(s |zeta|), chi(s |zeta'|)) of both peaks;
+/// direct_radius = |zeta| is the canonical radius of the true direction.
+MaskedAlphas masked_alphas_sloped(double zx, double zy, double mask_scale, double direct_radius);
 
 /// psi_hat_j(xi): the edge's far-field amplitude with its 0th order removed
 /// (|psi|^2 per unit xi-area integrates to power; for a unit-power beam a

@@ -18,6 +18,16 @@ using cdouble = std::complex<double>;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
+}  // namespace
+
+double depth_phase_factor(const glm::dvec2& xi) {
+    // 1 - sqrt(1 - r^2) = r^2 / (1 + sqrt(1 - r^2)): no cancellation at small r.
+    const double r2 = glm::dot(xi, xi);
+    return r2 / (1.0 + std::sqrt(std::max(0.0, 1.0 - r2)));
+}
+
+namespace {
+
 // Neumaier's compensated summation. Quadratures here add up to ~1e7 terms
 // of one sign; plain summation then drifts by ~1e-12 (measured on the power
 // of a plane), compensated summation stays at a few eps.
@@ -391,11 +401,12 @@ PsiEstimate psi_with_error(const ReferenceAperture& ap, const glm::dvec2& xi,
     bool clipped = false;
 
     for (const ProjectedTriangle& tri : ap.triangles) {
-        // On this face k (xi.q + z(q)) = K.q + k z(0), with K = k (xi + grad_z)
-        // and z(0) the depth of the face's plane on the beam axis, so the
-        // integrand is exp(-|q|^2 / (4 sigma^2) - i (K.q + phase0)).
-        const glm::dvec2 K = k * (xi + tri.grad_z);
-        const double phase0 = k * tri.depth(glm::dvec2(0.0));
+        // On this face k (xi.q - c z(q)) = K.q - k c z(0), with c = 1 - cos(theta_o),
+        // K = k (xi - c grad_z) and z(0) the depth of the face's plane on the
+        // beam axis, so the integrand is exp(-|q|^2 / (4 sigma^2) - i (K.q + phase0)).
+        const double c = depth_phase_factor(xi);
+        const glm::dvec2 K = k * (xi - c * tri.grad_z);
+        const double phase0 = -k * c * tri.depth(glm::dvec2(0.0));
         const double K_len = glm::length(K);
         double h_max = options.max_piece_sigmas * sigma;
         if (K_len > 0.0) {
@@ -467,7 +478,7 @@ std::complex<double> psi_rectangle(double x0, double x1, double y0, double y1, d
     const cdouble ix = interval_integral(x0, x1, k * xi.x, sigma);
     const cdouble iy = interval_integral(y0, y1, k * xi.y, sigma);
     const double scale = k / (2.0 * kPi) / std::sqrt(2.0 * kPi * sigma * sigma);
-    return scale * std::polar(1.0, -k * z0) * ix * iy;
+    return scale * std::polar(1.0, k * depth_phase_factor(xi) * z0) * ix * iy;
 }
 
 std::complex<double> faddeeva_w(std::complex<double> z) {

@@ -19,23 +19,33 @@
 //   power:  phi(q) = exp(-|q|^2 / (4 sigma^2)) / sqrt(2 pi sigma^2),
 //   so that the integral of |phi|^2 over the plane is 1.
 // - xi = (omega.t, omega.b) are the direction cosines of the outgoing
-//   direction omega (dimensionless). The far field per unit xi-area is
-//       psi(xi) = (k / 2 pi) sum_T int_T phi(q) exp(-i k (xi.q + z_T(q))) d^2q
+//   direction omega (dimensionless), cos(theta_o) = omega.d = sqrt(1 - |xi|^2).
+//   The incident beam has constant phase on the aperture plane z = 0 and
+//   travels along +d, so at depth z it carries exp(+i k z); the far-field
+//   kernel is exp(-i k omega.x). A point x = q + z d of the obstacle thus
+//   enters with the phase k (z - omega.x) = -k (xi.q - c z), c = 1 - cos(theta_o).
+//   The far field per unit xi-area is
+//       psi(xi) = (k / 2 pi) sum_T int_T phi(q) exp(-i k (xi.q - c(xi) z_T(q))) d^2q
 //   over the projections T of the front faces, z_T the (linear) depth of
 //   that face. |psi|^2 is the intensity per unit xi-area (W per unit incident
-//   power); by Plancherel, with this (k / 2 pi) factor,
+//   power). For |xi| >= 1 (evanescent) c is continued as |xi|^2 (continuous
+//   at |xi| = 1); flat obstacles (constant z) do not depend on c in
+//   magnitude, and for them Plancherel holds with this (k / 2 pi) factor:
 //       int_{R^2} |psi|^2 d^2xi = int_A |phi|^2 d^2q = P_A,
 //   the power the obstacle intercepts. (Substitute kappa = k xi: the plain
 //   Fourier transform F(kappa) = int f e^{-i kappa.q} satisfies
 //   int |F|^2 d^2kappa = (2 pi)^2 int |f|^2, and d^2kappa = k^2 d^2xi.)
+//   This is not the seed's S1.13, which writes the depth phase as
+//   exp(-i k z): that sign disagrees with the seed's own kernel and sends
+//   the pattern of a face with depth gradient g to xi = -g (docs/DIFFRACTION.md).
 // - Only front faces (geometric normal n = (v1 - v0) x (v2 - v0) with
 //   n.d < 0) are integrated; their projections must not overlap (plates,
-//   convex solids: the caller's responsibility, not checked). The depth
-//   phase exp(-i k z) follows S1.13 of the seed; phi is *not* attenuated by
-//   exp(-z^2 / (4 sigma^2)) (the beam profile is that of the aperture plane).
-//   Consequence: a face with depth gradient g has the pattern of its
-//   projection shifted to be centred on xi = -g (psi(xi) = psi_flat(xi + g),
-//   tested for a plate tilted by 60 degrees, |g| = tan 60 = 1.73).
+//   convex solids: the caller's responsibility, not checked). phi is *not*
+//   attenuated by exp(-z^2 / (4 sigma^2)) (the beam profile is that of the
+//   aperture plane). Consequence: a planar face z = z0 + g.q has the pattern
+//   psi(xi) = exp(i k c z0) psi_flat(xi - c(xi) g) of its projection at depth
+//   0: forward (c -> 0) it casts the shadow of its projection, and the depth
+//   matters more at wider angles (tested for a plate tilted by 60 degrees).
 #pragma once
 
 #include <complex>
@@ -45,6 +55,10 @@
 #include <glm/glm.hpp>
 
 namespace fsdiff::test {
+
+/// c(xi) = 1 - sqrt(1 - |xi|^2) for |xi| <= 1 (computed without
+/// cancellation), |xi|^2 beyond: the depth-phase factor of the conventions above.
+double depth_phase_factor(const glm::dvec2& xi);
 
 /// One planar triangle of the obstacle, world coordinates (m). The winding
 /// defines the geometric normal n = (v[1] - v[0]) x (v[2] - v[0]).
@@ -91,8 +105,8 @@ ReferenceAperture make_reference_aperture(const std::vector<ReferenceTriangle>& 
 /// sigma (dropping pieces wholly beyond the clip radius), then each piece is
 /// cut uniformly into m^2 similar triangles, m = ceil(h / h_max), with
 ///     h_max = min(max_piece_sigmas * sigma, max_phase_rad / |K|),
-/// K = k (xi + grad_z) the spatial frequency of the integrand on that face
-/// (rad/m; the depth plane adds k grad_z to k xi). Each piece is integrated
+/// K = k (xi - c grad_z) the spatial frequency of the integrand on that face
+/// (rad/m; the depth plane adds -k c grad_z to k xi). Each piece is integrated
 /// by an order x order Gauss-Legendre rule on the Duffy-collapsed square
 /// (q = a + u (b - a) + u v (c - b), dq = 2 |S| u du dv), summed with
 /// compensated (Neumaier) summation.
@@ -126,7 +140,7 @@ struct PsiEstimate {
 /// psi(xi) of the aperture (see the conventions above; dimensionless), by
 /// quadrature. Accuracy at the defaults, measured in
 /// fraunhofer_reference_test.cpp against the closed form for rectangles
-/// (sigma = 25 lambda; k |xi + grad_z| times the triangle size up to
+/// (sigma = 25 lambda; k |xi - c grad_z| times the triangle size up to
 /// ~850 rad): error 3e-15 of max|psi| with exactly representable vertices;
 /// at |xi| = 0.6-0.95 behind a 4 sigma square (|psi| ~1e-6 of max|psi|)
 /// the error is ~1e-15 absolute, below 3e-11 of the local |psi|.
@@ -156,7 +170,7 @@ double power(const ReferenceAperture& aperture, const QuadratureOptions& options
 /// Closed form of psi(xi) for the axis-aligned rectangle [x0, x1] x [y0, y1]
 /// of the aperture plane (m, local to p) at constant depth z0 (m), i.e. a
 /// flat plate facing the beam:
-///     psi = (k / 2 pi) exp(-i k z0) / sqrt(2 pi sigma^2) I(x0, x1, k xi_x) I(y0, y1, k xi_y),
+///     psi = (k / 2 pi) exp(i k c(xi) z0) / sqrt(2 pi sigma^2) I(x0, x1, k xi_x) I(y0, y1, k xi_y),
 ///     I(a, c, kappa) = int_a^c exp(-x^2 / (4 sigma^2) - i kappa x) dx
 /// (an oriented integral: swapping a and c flips the sign). Each I is a
 /// difference of erfc of complex argument, evaluated through faddeeva_w at

@@ -569,15 +569,15 @@ TEST_CASE("Reference power: full beam, half plane and rectangles", "[reference]"
 
 // ======================================================== depth phase
 
-TEST_CASE("Tilted plate: the depth gradient shifts the pattern in xi", "[reference]") {
+TEST_CASE("Tilted plate: the depth gradient shifts the pattern by c(xi) g", "[reference]") {
     // A plate rotated by theta = 60 degrees about t: its points are
     //   x - p = a t + c (cos(theta) b + sin(theta) d) + z_off d,
     // so q = (a, c cos(theta)) and z = z_off + c sin(theta) = z_off + g.q with
-    // g = (0, tan(theta)). Then
-    //   psi(xi) = (k/2pi) int_A' phi(q) e^{-ik(xi.q + g.q + z_off)} d^2q
-    //           = psi_flat(xi + g) of the projected (foreshortened)
-    // rectangle A' = [a0, a1] x [c0 cos(theta), c1 cos(theta)] at depth z_off:
-    // the depth phase shifts the whole pattern by -g in xi.
+    // g = (0, tan(theta)). With the depth factor c(xi) = 1 - cos(theta_o),
+    //   psi(xi) = (k/2pi) int_A' phi(q) e^{-ik(xi.q - c(xi) (g.q + z_off))} d^2q
+    //           = e^{i k c(xi) z_off} psi_flat(xi - c(xi) g)
+    // of the projected (foreshortened) rectangle A' = [a0, a1] x [c0 cos(theta),
+    // c1 cos(theta)] at depth 0: forward it is the shadow of the projection.
     const Beam beam = make_beam(glm::dvec3(0.0));
     const double s = beam.sigma, k = beam.k;
     const double theta = kPi / 3;
@@ -598,25 +598,29 @@ TEST_CASE("Tilted plate: the depth gradient shifts the pattern in xi", "[referen
     CHECK(std::fabs(ap.triangles[0].area_m2 + ap.triangles[1].area_m2 - (a1 - a0) * (y1 - y0)) <
           1e-12 * (a1 - a0) * (y1 - y0));
 
-    // max|psi| of the pattern is at xi = -g, outside the grid below.
-    const double max_psi = std::abs(psi_rectangle(a0, a1, y0, y1, z_off, k, s, {0.0, 0.0}));
+    auto flat = [&](const glm::dvec2& xi) { return psi_rectangle(a0, a1, y0, y1, 0.0, k, s, xi); };
+    const double max_psi = std::abs(flat({0.0, 0.0}));
     double max_err = 0, min_unshifted_diff = 1e300;
     for (const glm::dvec2& xi : disk_grid(0.3, 5)) {
+        const double c = fsdiff::test::depth_phase_factor(xi);
         const cd value = psi(ap, xi);
-        const cd shifted = psi_rectangle(a0, a1, y0, y1, z_off, k, s, xi + g);
+        const cd shifted = std::polar(1.0, k * c * z_off) * flat(xi - c * g);
         max_err = std::max(max_err, std::abs(value - shifted));
-        // Without the shift the prediction is wrong by far more (the test is
-        // sensitive to the depth phase).
-        min_unshifted_diff = std::min(
-            min_unshifted_diff, std::abs(value - psi_rectangle(a0, a1, y0, y1, z_off, k, s, xi)));
+        // Away from xi = 0 the projection alone is wrong by far more (the test
+        // is sensitive to the depth phase).
+        if (glm::length(xi) > 0.1)
+            min_unshifted_diff = std::min(min_unshifted_diff,
+                                          std::abs(std::abs(value) - std::abs(flat(xi))) + 1e-300);
     }
-    INFO("max error / max|psi| = " << max_err / max_psi);
-    CHECK(max_err < 1e-6 * max_psi);
+    INFO("max error / max|psi| = " << max_err / max_psi
+                                   << ", min unshifted diff = " << min_unshifted_diff / max_psi);
     CHECK(max_err < 1e-12 * max_psi);
-    CHECK(min_unshifted_diff > 1e-4 * max_psi);
-    // At xi = -g, where K = 0, the pattern peaks and the formula still holds.
-    CHECK(std::abs(psi(ap, -g) - psi_rectangle(a0, a1, y0, y1, z_off, k, s, {0.0, 0.0})) <
-          1e-12 * max_psi);
+    CHECK(min_unshifted_diff > 1e-6 * max_psi);
+    // Forward, the tilted plate is its projection (c(0) = 0).
+    CHECK(std::abs(psi(ap, {0.0, 0.0}) - flat({0.0, 0.0})) < 1e-12 * max_psi);
+    CHECK(fsdiff::test::depth_phase_factor({0.6, 0.8}) == 1.0);
+    CHECK(std::fabs(fsdiff::test::depth_phase_factor({1e-5, 0.0}) - (0.5e-10 + 0.125e-20)) <
+          1e-14 * 0.5e-10);
 }
 
 // ======================================================== frames and inputs

@@ -29,10 +29,11 @@ Beam test_beam() {
 template <typename Exact>
 double lobe_error(const std::vector<FootprintTriangle>& tris, const Exact& exact,
                   double max_edge_over_sigma, int n_grid = 200, std::size_t* edges = nullptr,
-                  double footprint_sigmas = 3.0) {
+                  double footprint_sigmas = 3.0, double crease_slope_tolerance = 0.02) {
     ApertureSettings settings;
     settings.max_edge_over_sigma = max_edge_over_sigma;
     settings.footprint_sigmas = footprint_sigmas;
+    settings.crease_slope_tolerance = crease_slope_tolerance;
     const Aperture ap = build_aperture(tris, test_beam(), settings);
     if (edges)
         *edges = ap.edges.size();
@@ -133,4 +134,89 @@ TEST_CASE("lobe vs exact Fraunhofer integral: a triangle", "[diffraction]") {
         else
             CHECK(e <= 0.10);
     }
+}
+
+TEST_CASE("lobe vs exact Fraunhofer integral: a plate tilted by 60 degrees", "[diffraction]") {
+    // The offset rectangle above, tilted by 60 degrees about the x axis so that
+    // its projection is the same: points (x, c cos 60, c sin 60 + z0), c in
+    // [-1.2, 1.4] sigma. Depth z = z0 + g.q with g = (0, tan 60): the depth
+    // phase k c(xi) z (edge_wave.h) varies by up to ~60 rad across the plate
+    // at |xi| = 0.3, and the exact pattern is exp(i k c z0) psi_flat(xi - c g).
+    const double theta = M_PI / 3, z0 = 0.4 * kSigma;
+    const double x0 = 0.3 * kSigma, x1 = 1.7 * kSigma, c0 = -1.2 * kSigma, c1 = 1.4 * kSigma;
+    auto at = [&](double x, double c) {
+        return glm::dvec3(x, c * std::cos(theta), c * std::sin(theta) + z0);
+    };
+    const glm::dvec3 a = at(x0, c0), b = at(x1, c0), c = at(x1, c1), d = at(x0, c1);
+    const glm::dvec3 n = glm::cross(c - a, d - a);  // of the triangle (a, c, d)... facing -z?
+    REQUIRE(n.z > 0.0);  // (a, c, d) is counter-clockwise seen from +z: use (a, d, c)
+    const glm::dvec3 front = -n;
+    const std::vector<FootprintTriangle> plate = {{{a, d, c}, {std::nullopt, std::nullopt, front}},
+                                                  {{a, c, b}, {front, std::nullopt, std::nullopt}}};
+    const double k = 2 * M_PI / kLambda;
+    const double y0 = c0 * std::cos(theta), y1 = c1 * std::cos(theta);
+    const glm::dvec2 g(0.0, std::tan(theta));
+    const auto exact = [&](glm::dvec2 xi) {
+        const double cf = test::depth_phase_factor(xi);
+        return std::polar(1.0, k * cf * z0) *
+               test::psi_rectangle(x0, x1, y0, y1, 0.0, k, kSigma, xi - cf * g);
+    };
+    // The flat plate's pattern is a poor prediction here: the test sees the depth.
+    const double flat_error = lobe_error(test::facing_rectangle(x0, x1, y0, y1), exact, 0.5, 200);
+    INFO("the untilted plate against the tilted one: " << 100 * flat_error << " %");
+    CHECK(flat_error > 0.10);
+    std::size_t edges = 0;
+    double previous = 1.0;
+    for (double max_edge : {1.0, 0.5, 0.25}) {
+        const double e = lobe_error(plate, exact, max_edge, 200, &edges);
+        INFO("edges <= " << max_edge << " sigma: " << edges << " edges, error " << 100 * e << " %");
+        CHECK(e < previous);
+        previous = e;
+        if (max_edge <= 0.5)
+            CHECK(e <= 0.05);
+    }
+}
+
+TEST_CASE("lobe vs exact Fraunhofer integral: a bent plate (a crease between front faces)",
+          "[diffraction]") {
+    // Two faces meeting at y = 0.05 sigma (projected), sloped by -40 and +50
+    // degrees: the crease between them carries a wave from each face.
+    const double x0 = 0.3 * kSigma, x1 = 1.7 * kSigma, ym = 0.05 * kSigma;
+    const double ya = -0.6 * kSigma, yb = 0.7 * kSigma;
+    const double ga = -std::tan(40 * M_PI / 180), gb = std::tan(50 * M_PI / 180);
+    auto at = [&](double x, double y) {
+        const double z = y < ym ? ga * (y - ym) : gb * (y - ym);
+        return glm::dvec3(x, y, z);
+    };
+    const glm::dvec3 a = at(x0, ya), b = at(x1, ya), c = at(x1, ym), d = at(x0, ym), e = at(x1, yb),
+                     f = at(x0, yb);
+    const glm::dvec3 na = glm::cross(c - a, d - a), nb = glm::cross(e - d, f - d);
+    REQUIRE(na.z > 0.0);
+    REQUIRE(nb.z > 0.0);  // counter-clockwise from +z: the faces are (a, d, c), (d, f, e), ...
+    // Lower face a b c d, upper face d c e f, both listed clockwise from +z (facing -z).
+    const std::vector<FootprintTriangle> bent = {
+        {{a, d, c}, {std::nullopt, -nb, -na}},  // edge d -> c is the crease
+        {{a, c, b}, {-na, std::nullopt, std::nullopt}},
+        {{d, f, e}, {std::nullopt, std::nullopt, -nb}},
+        {{d, e, c}, {-nb, std::nullopt, -na}}};  // edge c -> d is the crease
+    std::vector<test::ReferenceTriangle> ref_tris;
+    for (const FootprintTriangle& t : bent) {
+        test::ReferenceTriangle rt;
+        for (int i = 0; i < 3; ++i)
+            rt.v[i] = t.v[i];
+        ref_tris.push_back(rt);
+    }
+    const auto ref =
+        test::make_reference_aperture(ref_tris, glm::dvec3(0), glm::dvec3(0, 0, 1),
+                                      glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), kLambda, kSigma);
+    REQUIRE(ref.triangles.size() == 4);
+    const auto exact = [&](glm::dvec2 xi) { return test::psi(ref, xi); };
+    std::size_t with_crease = 0, without_crease = 0;
+    const double err = lobe_error(bent, exact, 0.5, 60, &with_crease);
+    const double dropped = lobe_error(bent, exact, 0.5, 60, &without_crease, 3.0, 1e300);
+    INFO("with the crease: " << with_crease << " edges, error " << 100 * err << " %; without: "
+                             << without_crease << " edges, error " << 100 * dropped << " %");
+    CHECK(with_crease > without_crease);
+    CHECK(err <= 0.05);
+    CHECK(dropped > 1.5 * err);
 }
