@@ -40,7 +40,27 @@ set(FSDIFF_CORE_SOURCES
     shaders/registry.cpp
     src/diffraction/edge_wave.cpp
     src/diffraction/aperture.cpp
+    src/diffraction/lobe_simd.cpp
+    src/diffraction/canonical_distribution.cpp
+    src/diffraction/lobe.cpp
+    ${CMAKE_CURRENT_BINARY_DIR}/generated/lobe_tables_data.cpp
 )
+
+# The lobe's sampling tables: generated at build time by a host tool that
+# links the same edge-wave code as the library (tools/make_lobe_tables.cpp).
+add_executable(fsdiff_make_lobe_tables tools/make_lobe_tables.cpp src/diffraction/edge_wave.cpp)
+target_include_directories(fsdiff_make_lobe_tables PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(fsdiff_make_lobe_tables PRIVATE glm::glm)
+fsdiff_set_warnings(fsdiff_make_lobe_tables)
+add_custom_command(
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/lobe_tables_data.cpp
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+    COMMAND fsdiff_make_lobe_tables > ${CMAKE_CURRENT_BINARY_DIR}/generated/lobe_tables_data.cpp.tmp
+    COMMAND ${CMAKE_COMMAND} -E rename ${CMAKE_CURRENT_BINARY_DIR}/generated/lobe_tables_data.cpp.tmp
+            ${CMAKE_CURRENT_BINARY_DIR}/generated/lobe_tables_data.cpp
+    DEPENDS fsdiff_make_lobe_tables
+    COMMENT "Generating the lobe sampling tables"
+    VERBATIM)
 
 # One object library compiled once, packaged as the shared and the static
 # libfsdiff; the CLI and the tests link the static one.
@@ -52,6 +72,9 @@ target_include_directories(fsdiff_objects
            $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(fsdiff_objects PUBLIC embree TBB::tbb glm::glm fsdiff_oiio
                                             fsdiff_tinygltf Threads::Threads)
+# Highway: public for the tests, which run the SIMD kernel on every target
+# (hwy::SetSupportedTargetsForTest); the include/ headers use no hwy type.
+target_link_libraries(fsdiff_objects PUBLIC fsdiff_hwy)
 target_compile_definitions(fsdiff_objects PRIVATE FSDIFF_VERSION="${PROJECT_VERSION}")
 fsdiff_set_warnings(fsdiff_objects)
 
@@ -62,6 +85,7 @@ target_link_libraries(fsdiff_core PUBLIC fsdiff_objects)
 # dependencies stay private.
 add_library(fsdiff_shared SHARED $<TARGET_OBJECTS:fsdiff_objects>)
 target_link_libraries(fsdiff_shared PRIVATE embree TBB::tbb fsdiff_oiio fsdiff_tinygltf Threads::Threads)
+target_link_libraries(fsdiff_shared PRIVATE fsdiff_hwy)
 target_include_directories(fsdiff_shared PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                 $<INSTALL_INTERFACE:include>)
 target_compile_features(fsdiff_shared PUBLIC cxx_std_17)
@@ -78,6 +102,11 @@ add_executable(fsdiff
     src/cli/render_command.cpp
     src/cli/progress.cpp
     src/cli/parse.cpp
+    src/cli/pattern_command.cpp
+    src/cli/footprint_gather.cpp
+    src/cli/lobe_report.cpp
+    src/cli/disk_integral.cpp
+    src/cli/colormap.cpp
 )
 target_link_libraries(fsdiff PRIVATE fsdiff_core CLI11::CLI11)
 fsdiff_set_warnings(fsdiff)
@@ -92,6 +121,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/main.cpp
       tests/support/chi2.cpp
       tests/support/stats.cpp
+      tests/support/plane_quadrature.cpp
       tests/support/scene_builder.cpp
       tests/support/cli_runner.cpp
       tests/support/fraunhofer_reference.cpp
@@ -102,6 +132,8 @@ if(FSDIFF_BUILD_TESTS)
       tests/unit/edge_adjacency_test.cpp
       tests/unit/gltf_loader_test.cpp
       tests/unit/cli_test.cpp
+      tests/unit/pattern_cli_test.cpp
+      src/cli/footprint_gather.cpp
       tests/unit/bad_input_test.cpp
       tests/unit/image_io_test.cpp
       tests/unit/determinism_test.cpp
@@ -109,8 +141,12 @@ if(FSDIFF_BUILD_TESTS)
       tests/unit/aperture_test.cpp
       tests/unit/fraunhofer_reference_test.cpp
       tests/unit/lobe_accuracy_test.cpp
+      tests/unit/lobe_simd_test.cpp
+      tests/unit/lobe_test.cpp
+      tests/unit/lobe_hard_cases_test.cpp
       tests/stat/chi2_support_test.cpp
       tests/stat/shader_chi2_test.cpp
+      tests/stat/lobe_sampling_test.cpp
       tests/render/furnace_test.cpp
       tests/render/point_light_plane_test.cpp
       tests/render/strategies_test.cpp
@@ -147,4 +183,8 @@ if(FSDIFF_BUILD_BENCHMARKS)
   add_executable(fsdiff_bench tools/bench/render_bench.cpp)
   target_link_libraries(fsdiff_bench PRIVATE fsdiff_core)
   fsdiff_set_warnings(fsdiff_bench)
+  # Edge-wave evaluation (double reference, float scalar, SIMD) and aperture construction.
+  add_executable(fsdiff_lobe_bench tools/bench/lobe_bench.cpp)
+  target_link_libraries(fsdiff_lobe_bench PRIVATE fsdiff_core)
+  fsdiff_set_warnings(fsdiff_lobe_bench)
 endif()

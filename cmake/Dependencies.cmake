@@ -26,3 +26,17 @@ target_link_libraries(fsdiff_oiio INTERFACE ${FSDIFF_OIIO_LIBRARY} ${FSDIFF_OIIO
 add_library(fsdiff_tinygltf INTERFACE)
 target_link_libraries(fsdiff_tinygltf INTERFACE TinyGLTF::TinyGLTF)
 target_include_directories(fsdiff_tinygltf SYSTEM INTERFACE /usr/include/stb /usr/include/nlohmann)
+
+# Google Highway (SIMD with runtime dispatch, src/diffraction/lobe_simd.cpp).
+# Debian's libhwy-dev ships a CMake config with hwy::hwy; without it, the
+# pkg-config file (libhwy.pc) serves. Only hwy itself is needed: the contrib
+# math used is header-only (hwy/contrib/math/math-inl.h).
+find_package(hwy CONFIG QUIET)
+add_library(fsdiff_hwy INTERFACE)
+if(TARGET hwy::hwy)
+  target_link_libraries(fsdiff_hwy INTERFACE hwy::hwy)
+else()
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(FSDIFF_HWY REQUIRED IMPORTED_TARGET libhwy)
+  target_link_libraries(fsdiff_hwy INTERFACE PkgConfig::FSDIFF_HWY)
+endif()

@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 
 config=${1:-release}
 packages=(cmake ninja-build g++ pkg-config libembree-dev libtbb-dev libopenimageio-dev
-          libtinygltf-dev nlohmann-json3-dev libstb-dev libglm-dev catch2 libcli11-dev)
+          libtinygltf-dev nlohmann-json3-dev libstb-dev libglm-dev catch2 libcli11-dev libhwy-dev)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdio>
 
+#include "cli/pattern_command.h"
 #include "cli/render_command.h"
 #include "fsdiff/error.h"
 #include "fsdiff/version.h"
@@ -29,6 +30,8 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     fsdiff::cli::RenderOptions render_options;
     CLI::App* render = fsdiff::cli::add_render_command(app, render_options);
+    fsdiff::cli::PatternOptions pattern_options;
+    CLI::App* pattern = fsdiff::cli::add_pattern_command(app, pattern_options);
 
     try {
         app.parse(argc, argv);
@@ -47,6 +50,8 @@ int main(int argc, char** argv) {
     try {
         if (render->parsed())
             return fsdiff::cli::run_render(render_options, g_cancel);
+        if (pattern->parsed())
+            return fsdiff::cli::run_pattern(pattern_options, g_cancel);
         return 2;
     } catch (const fsdiff::Cancelled&) {
         std::fprintf(stderr, "\nfsdiff: interrupted; no output was written\n");

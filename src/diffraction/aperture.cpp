@@ -141,6 +141,18 @@ bool finite(const glm::dvec3& v) {
 
 }  // namespace
 
+bool clip_segment_to_disk(glm::dvec2 a, glm::dvec2 b, double r, double& s0, double& s1) {
+    const glm::dvec2 e = b - a;
+    const double A = glm::dot(e, e), B = glm::dot(a, e), C = glm::dot(a, a) - r * r;
+    const double disc = B * B - A * C;
+    if (!(A > 0.0) || disc < 0.0)
+        return false;
+    const double root = std::sqrt(disc);
+    s0 = std::max(0.0, (-B - root) / A);
+    s1 = std::min(1.0, (-B + root) / A);
+    return s1 > s0;
+}
+
 void beam_frame(const glm::dvec3& d, glm::dvec3& t, glm::dvec3& b) {
     // Duff et al. 2017 (as core/frame.h), in double.
     const double sign = std::copysign(1.0, d.z);
@@ -157,6 +169,8 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
     beam_frame(out.d, out.t, out.b);
     out.k = beam.k();
     out.sigma = beam.sigma_m;
+    out.p = beam.p;
+    out.footprint_radius = settings.footprint_sigmas * beam.sigma_m;
     Builder builder{beam, settings, out, settings.footprint_sigmas * beam.sigma_m};
     for (const FootprintTriangle& tri : triangles) {
         Piece piece;
@@ -180,15 +194,24 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
             piece.silhouette[i] =
                 !front_neighbour ||
                 glm::length(slope_of(*nn, out) - piece.slope) > settings.crease_slope_tolerance;
-            piece.mask_length[i] =
-                glm::length(builder.project(piece.v[(i + 1) % 3]) - builder.project(piece.v[i]));
+            // The mask's edge is the part of the geometric edge the beam
+            // lights: its chord through the footprint disc. (An edge far
+            // longer than the footprint would otherwise get a mask far
+            // narrower than the 0th order it must remove.)
+            const glm::dvec2 ua = builder.project(piece.v[i]),
+                             ub = builder.project(piece.v[(i + 1) % 3]);
+            double s0 = 0.0, s1 = 0.0;
+            piece.mask_length[i] = clip_segment_to_disk(ua, ub, builder.radius, s0, s1)
+                                       ? (s1 - s0) * glm::length(ub - ua)
+                                       : 0.0;
         }
         // The depth cap bounds work per footprint, not per triangle: a triangle
         // much larger than the footprint first gets the splits that bring it
         // down to the footprint's size (pieces outside are dropped at once).
         double longest = 0.0;
         for (int i = 0; i < 3; ++i)
-            longest = std::max(longest, piece.mask_length[i]);
+            longest = std::max(longest, glm::length(builder.project(piece.v[(i + 1) % 3]) -
+                                                    builder.project(piece.v[i])));
         const int to_footprint =
             longest > 2.0 * builder.radius
                 ? static_cast<int>(std::ceil(std::log2(longest / (2.0 * builder.radius))))

@@ -67,9 +67,11 @@ struct ProjectedTriangle {
 };
 
 struct Aperture {
+    glm::dvec3 p{0.0};                              ///< the beam point, world, m
     glm::dvec3 t{1, 0, 0}, b{0, 1, 0}, d{0, 0, 1};  ///< the frame, world vectors
-    double k = 0, sigma = 0;
-    std::vector<ProjectedTriangle> triangles;  ///< kept pieces of front faces
+    double k = 0, sigma = 0;                        ///< rad/m, m
+    double footprint_radius = 0;                    ///< R_f, m
+    std::vector<ProjectedTriangle> triangles;       ///< kept pieces of front faces
     std::vector<EdgePiece> edges;  ///< silhouette (and crease) pieces, oriented outwards
     /// Power the obstacle intercepts under the PLA, P_A = sum_t int |phi_PL|^2 (S2.32); unit-power
     /// beam.
@@ -90,6 +92,10 @@ struct Aperture {
 /// in the footprint.
 Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const Beam& beam,
                         const ApertureSettings& settings = {});
+
+/// The part [s0, s1] (0 <= s0 < s1 <= 1) of the segment a + s (b - a) inside
+/// the disc |q| <= r; false if none (or a == b).
+bool clip_segment_to_disk(glm::dvec2 a, glm::dvec2 b, double r, double& s0, double& s1);
 
 /// The orthonormal frame (t, b) for beam direction d (continuous away from d.z = 0).
 void beam_frame(const glm::dvec3& d, glm::dvec3& t, glm::dvec3& b);

@@ -57,12 +57,14 @@ TEST_CASE("aperture: half plane through the beam centre", "[diffraction]") {
         build_aperture(test::facing_rectangle(0.0, 6 * kSigma, -6 * kSigma, 6 * kSigma), beam_at());
     REQUIRE_FALSE(ap.empty());
     // Only the edge x = 0 lies in the footprint; every piece of it has
-    // outward normal -x and carries the mask of the whole (projected) edge.
+    // outward normal -x and carries the mask of the lit part of the whole
+    // edge: its chord through the footprint disc, 2 R_f = 6 sigma (the edge
+    // itself is 12 sigma long).
     for (const EdgePiece& e : ap.edges) {
         CHECK(std::abs(e.v.x) < 1e-15);
         const glm::dvec2 m(e.e.y, -e.e.x);
         CHECK(m.x < 0.0);
-        CHECK(e.mask_length == Approx(12 * kSigma));
+        CHECK(e.mask_length == Approx(6 * kSigma));
         CHECK(glm::length(e.e) <= kSigma * (1 + 1e-12));
     }
     // Half the beam's power, less what lies beyond the footprint (pieces

@@ -1,0 +1,35 @@
+// The dB preview of `fsdiff pattern`: a scalar image in decibels through a
+// colour map whose brightness rises monotonically, with a labelled colour bar.
+#pragma once
+
+#include "core/math.h"
+#include "fsdiff/image.h"
+
+namespace fsdiff::cli {
+
+/// A range of 10 log10(value) in dB; lo < hi.
+struct DbRange {
+    double lo = -60, hi = 0;
+};
+
+/// Cubehelix (D. A. Green 2011, Bull. Astr. Soc. India 39, 289) with start
+/// 0.5, rotations -1.5, hue 1, gamma 1 (matplotlib's defaults): display
+/// (sRGB-encoded) RGB in [0, 1] from black at x = 0 to white at x = 1, its
+/// brightness monotonic, so a grey-scale print keeps the order of levels.
+glm::dvec3 cubehelix(double x);
+
+/// [peak - 60 dB, peak], peak the largest 10 log10 of the channel-0 values;
+/// [-60, 0] when every value is zero (there is no peak to refer to).
+DbRange default_db_range(const Image& values);
+
+/// The preview of a one-channel image of values >= 0 over xi in
+/// [-extent, extent]^2 (pixel centres as in lobe_report.h): 10 log10(value)
+/// mapped from [lo, hi] onto the colour map (at or below lo: black; above
+/// hi: white), pixels whose centre has |xi| >= 1 a grey checkerboard (not
+/// propagating). Each pixel becomes an s x s block, s = ceil(256 / N), so
+/// small grids stay readable; a colour bar on the right is labelled in dB
+/// every 1, 2 or 5 x 10^n dB. Linear-light RGB, for write_png_file (which
+/// sRGB-encodes).
+Image db_preview(const Image& values, double extent, const DbRange& range);
+
+}  // namespace fsdiff::cli

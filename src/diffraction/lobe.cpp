@@ -1,0 +1,209 @@
+#include "diffraction/lobe.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "diffraction/canonical_distribution.h"
+#include "diffraction/lobe_tables.h"
+
+namespace fsdiff::diffraction {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double fract(double x) {
+    return x - std::floor(x);
+}
+
+// The length whose canonical pattern the proposal uses for a piece: that of
+// the geometric edge it was cut from. The pieces of one edge add up
+// coherently to that edge's pattern, n times narrower than a piece's own.
+double proposal_length(const EdgePiece& e) {
+    return std::max(e.mask_length, glm::length(e.e));
+}
+
+// Index j with cdf[j] <= x < cdf[j + 1] among n bins, skipping empty bins.
+std::size_t find_edge(const std::vector<double>& cdf, double x) {
+    const std::size_t n = cdf.size() - 1;
+    auto it = std::upper_bound(cdf.begin(), cdf.end(), x);
+    std::size_t j = it == cdf.begin() ? 0 : static_cast<std::size_t>(it - cdf.begin()) - 1;
+    j = std::min(j, n - 1);
+    while (j > 0 && !(cdf[j + 1] > cdf[j]))
+        --j;
+    return j;
+}
+
+bool inside_triangle(const ProjectedTriangle& t, glm::dvec2 q) {
+    double sign = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        const glm::dvec2 a = t.u[i], b = t.u[(i + 1) % 3];
+        const double side = (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x);
+        if (side == 0.0)
+            continue;
+        if (sign == 0.0)
+            sign = side;
+        else if ((side > 0.0) != (sign > 0.0))
+            return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+double lobe_constant(int term, double mask_scale) {
+    const double* values = tables::kPlaneIntegralByScale[term == 1 ? 0 : 1];
+    if (!(mask_scale > 1.0))
+        return values[0];
+    const double x = std::min(8.0 * std::log2(mask_scale), double(tables::kScaleSteps));
+    const int i = std::min(static_cast<int>(x), tables::kScaleSteps - 1);
+    const double f = x - i;
+    return (1.0 - f) * values[i] + f * values[i + 1];
+}
+
+Lobe::Lobe(Aperture aperture, const LobeSettings& settings)
+    : aperture_(std::move(aperture)), settings_(settings) {
+    const std::vector<EdgePiece>& edges = aperture_.edges;
+    if (edges.empty() || !(aperture_.power > 0.0))
+        return;
+    // Per-edge powers P_j (S2.33; S12 = 0 for this mask, lobe_constants.cpp).
+    edge_power_.resize(edges.size());
+    alpha1_odds_.resize(edges.size());
+    double sum = 0.0, length_weighted = 0.0;
+    for (std::size_t j = 0; j < edges.size(); ++j) {
+        const EdgePiece& e = edges[j];
+        const double len = glm::length(e.e);
+        const double s = e.mask_length > len ? e.mask_length / len : 1.0;
+        const double d2 = std::norm(e.a - e.b), m2 = std::norm(0.5 * (e.a + e.b));
+        edge_power_[j] = len * len * (d2 * lobe_constant(1, s) + m2 * lobe_constant(2, s));
+        const double t1 = d2 * tables::kSquareIntegral[0], t2 = m2 * tables::kSquareIntegral[1];
+        alpha1_odds_[j] = t1 + t2 > 0.0 ? t1 / (t1 + t2) : 0.5;
+        sum += edge_power_[j];
+        length_weighted += edge_power_[j] * std::max(e.mask_length, len);
+    }
+    if (!(sum > 0.0) || !std::isfinite(sum))
+        return;  // no edge carries power: empty
+    edge_cdf_.assign(edges.size() + 1, 0.0);
+    for (std::size_t j = 0; j < edges.size(); ++j)
+        edge_cdf_[j + 1] = edge_cdf_[j] + edge_power_[j] / sum;
+    edge_cdf_.back() = 1.0;
+    field_ = LobeSimd(edges, aperture_.k);
+
+    // P0_hat (B.14-B.16): a Gaussian of covariance (Sigma0^-1 + sigma_xi^-2 I)^-1
+    // around xi = 0 with peak |psi(0)|^2; sigma_xi = sqrt(3) / (k e_avg) with
+    // e_avg the power-weighted length of the geometric edges (the mask's scale).
+    // Sigma0^-1 is symmetrised and its negative eigenvalues (an aperture whose
+    // |psi|^2 is not peaked at 0) are clamped to 0.
+    const double e_avg = length_weighted / sum;
+    const double inv_var = std::pow(aperture_.k * e_avg, 2) / 3.0;  // sigma_xi^-2
+    const auto& c = aperture_.inverse_peak_covariance;
+    const double a = c[0], bb = 0.5 * (c[1] + c[2]), d = c[3];
+    const double mean = 0.5 * (a + d), dev = std::hypot(0.5 * (a - d), bb);
+    const double l1 = std::max(0.0, mean + dev), l2 = std::max(0.0, mean - dev);
+    const double det = (l1 + inv_var) * (l2 + inv_var);
+    p0_hat_ = det > 0.0 ? 2.0 * kPi * std::norm(aperture_.psi0) / std::sqrt(det) : 0.0;
+    p0_hat_ = std::clamp(p0_hat_, 0.0, aperture_.power);
+    d_ = (aperture_.power - p0_hat_) / aperture_.power;
+    q_ = (aperture_.power - p0_hat_) / sum;
+}
+
+double Lobe::eval(glm::dvec2 xi) const {
+    if (empty() || !(glm::dot(xi, xi) < 1.0))
+        return 0.0;  // evanescent beyond |xi| = 1
+    return std::norm(field_.field(xi)) / aperture_.power;
+}
+
+double Lobe::mixture_pdf(glm::dvec2 xi) const {
+    const CanonicalDistribution& one = CanonicalDistribution::get(1);
+    const CanonicalDistribution& two = CanonicalDistribution::get(2);
+    const double k = aperture_.k;
+    double p = 0.0;
+    for (std::size_t j = 0; j < aperture_.edges.size(); ++j) {
+        const double w = edge_cdf_[j + 1] - edge_cdf_[j];
+        if (!(w > 0.0))
+            continue;
+        const glm::dvec2 e = aperture_.edges[j].e;
+        const double scale = k * proposal_length(aperture_.edges[j]);  // k L, rad
+        const double len = glm::length(e);
+        const glm::dvec2 zeta =
+            (scale / len) * glm::dvec2(glm::dot(e, xi), e.y * xi.x - e.x * xi.y);
+        const double q = alpha1_odds_[j];
+        const double pz = q * one.pdf(zeta) + (1.0 - q) * two.pdf(zeta);
+        p += w * scale * scale * pz;
+    }
+    return p;
+}
+
+double Lobe::pdf(glm::dvec2 xi) const {
+    if (empty())
+        return 0.0;
+    const double defensive = settings_.defensive_fraction;
+    const double uniform = glm::dot(xi, xi) < 1.0 ? 1.0 / kPi : 0.0;
+    return defensive * uniform + (1.0 - defensive) * mixture_pdf(xi);
+}
+
+LobeSample Lobe::sample(double u_select, glm::dvec2 u) const {
+    LobeSample out;
+    if (empty())
+        return out;
+    const double defensive = settings_.defensive_fraction;
+    if (u_select < defensive) {
+        const double r = std::sqrt(u.x), phi = 2.0 * kPi * u.y;
+        out.xi = {r * std::cos(phi), r * std::sin(phi)};
+    } else {
+        const double v = std::min((u_select - defensive) / (1.0 - defensive), 1.0);
+        const std::size_t j = find_edge(edge_cdf_, v);
+        const double within = (v - edge_cdf_[j]) / (edge_cdf_[j + 1] - edge_cdf_[j]);
+        const int term = within < alpha1_odds_[j] ? 1 : 2;
+        const glm::dvec2 zeta = CanonicalDistribution::get(term).sample(u);
+        const glm::dvec2 e = aperture_.edges[j].e;
+        const glm::dvec2 e_hat = e / glm::length(e), m_hat(e_hat.y, -e_hat.x);
+        out.xi =
+            (zeta.x * e_hat + zeta.y * m_hat) / (aperture_.k * proposal_length(aperture_.edges[j]));
+    }
+    out.pdf = pdf(out.xi);
+    if (glm::dot(out.xi, out.xi) < 1.0 && out.pdf > 0.0)
+        out.weight = eval(out.xi) / out.pdf;
+    return out;
+}
+
+std::optional<glm::dvec3> Lobe::sample_exit_point(double u_select, glm::dvec2 u) const {
+    if (empty())
+        return std::nullopt;
+    for (int attempt = 0; attempt < 16; ++attempt) {
+        // Fresh numbers per attempt: the R2 sequence shifts u (deterministic).
+        const double us = fract(u_select + 0.6180339887498949 * attempt);
+        const glm::dvec2 uu(fract(u.x + 0.7548776662466927 * attempt),
+                            fract(u.y + 0.5698402909980532 * attempt));
+        const EdgePiece& e = aperture_.edges[find_edge(edge_cdf_, us)];
+        double s0 = 0, s1 = 0;
+        const glm::dvec2 a = e.v - 0.5 * e.e, b = e.v + 0.5 * e.e;
+        if (!clip_segment_to_disk(a, b, aperture_.footprint_radius, s0, s1))
+            continue;
+        const double len = glm::length(e.e);
+        const glm::dvec2 m_hat(e.e.y / len, -e.e.x / len);
+        const glm::dvec2 q = a + (s0 + (s1 - s0) * uu.x) * e.e + (0.01 + 0.24 * uu.y) * len * m_hat;
+        bool covered = false;
+        for (const ProjectedTriangle& t : aperture_.triangles)
+            if (inside_triangle(t, q)) {
+                covered = true;
+                break;
+            }
+        if (covered)
+            continue;
+        return aperture_.p + q.x * aperture_.t + q.y * aperture_.b +
+               0.5 * aperture_.footprint_radius * aperture_.d;
+    }
+    return std::nullopt;
+}
+
+glm::dvec3 Lobe::to_world(glm::dvec2 xi) const {
+    const double z = std::sqrt(std::max(0.0, 1.0 - glm::dot(xi, xi)));
+    return xi.x * aperture_.t + xi.y * aperture_.b + z * aperture_.d;
+}
+
+glm::dvec2 Lobe::to_xi(const glm::dvec3& omega) const {
+    return {glm::dot(omega, aperture_.t), glm::dot(omega, aperture_.b)};
+}
+
+}  // namespace fsdiff::diffraction

@@ -1,0 +1,114 @@
+// The free-space diffraction lobe of one interaction (ALGORITHM.md sections
+// 3-5): the aperture's edge waves with their powers, the 0th-order estimate,
+// and an importance sampler whose pdf is exactly the density it samples.
+//
+// Measure and units. Directions are xi = (omega.t, omega.b), the direction
+// cosines of the outgoing direction omega in the lobe frame (t, b, d) of
+// aperture.h; omega.d = cos(theta_o) = sqrt(1 - |xi|^2) > 0, |xi| < 1.
+// - eval(xi) = g_xi(xi) = |psi_hat(xi)|^2 / P_A, per unit xi-area, with
+//   psi_hat from the single-precision SIMD kernel (lobe_simd.h; within 1e-6
+//   of max|psi_hat| of the double reference lobe_field)
+//   (dimensionless ratio of powers per unit xi-area): the fraction of the
+//   power the obstacle intercepts that is diffracted into d^2xi, the 0th
+//   order removed. 0 for |xi| >= 1 (evanescent). Per unit solid angle
+//   (dw = d^2xi / cos(theta_o)) it is g_omega = g_xi cos(theta_o).
+// - pdf(xi): the density of sample() per unit xi-area, on the whole xi
+//   plane (the sampler can return |xi| >= 1; such samples carry weight 0).
+//   Per unit solid angle: pdf(xi) cos(theta_o).
+// - A sample's weight is eval / pdf at the sampled xi, the same in either
+//   measure: E[weight h(xi)] = int g_xi h d^2xi for any h.
+// - P_A (the intercepted power, unit-power beam), P0_hat (B.16), D = (P_A -
+//   P0_hat) / P_A (S3.1) and Q = (P_A - P0_hat) / sum_j P_j (S3.2) are
+//   dimensionless. int g_xi d^2xi is the true diffracted fraction; D is the
+//   seed's Gaussian estimate of it.
+//
+// The sampler (ALGORITHM.md section 5), a mixture whose pdf is evaluated
+// exactly, term by term, with the probabilities it actually uses:
+// - with probability `defensive_fraction`, xi uniform on the unit disk
+//   (pdf 1/pi): keeps the pdf positive wherever the lobe is, including
+//   directions beyond the tables' canonical square;
+// - otherwise edge j with probability P_j / sum P (P_j of S2.33 with the
+//   constants of the piece's mask, lobe_tables.h), then the alpha1 term with
+//   probability q_j = |a-b|^2 T1 / (|a-b|^2 T1 + |(a+b)/2|^2 T2) (T the
+//   constants of the table's domain) or else the alpha2 term, zeta from that
+//   term's table (canonical_distribution.h) and xi = (zeta_x e^ + zeta_y m^) / (k L),
+//   so that p_xi = (k L)^2 p_zeta. L is the length of the geometric edge the
+//   piece was cut from (mask_length): the pieces of one edge add up
+//   coherently to that edge's narrower pattern.
+// The cross term, the depth phase, the face slopes and the mask of longer
+// edges are left to the weights.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "diffraction/aperture.h"
+#include "diffraction/lobe_simd.h"
+
+namespace fsdiff::diffraction {
+
+struct LobeSettings {
+    /// Probability of the uniform-disk component of the sampler.
+    double defensive_fraction = 0.01;
+};
+
+struct LobeSample {
+    glm::dvec2 xi{0.0};  ///< direction cosines in the lobe frame
+    double pdf = 0;      ///< density per unit xi-area (pdf(xi))
+    double weight = 0;   ///< eval(xi) / pdf(xi); 0 if |xi| >= 1 or the lobe is empty
+};
+
+class Lobe {
+  public:
+    /// The empty lobe: no edges, D = 0, eval = pdf = 0.
+    Lobe() = default;
+    explicit Lobe(Aperture aperture, const LobeSettings& settings = {});
+
+    bool empty() const { return edge_cdf_.empty(); }
+    const Aperture& aperture() const { return aperture_; }
+
+    double eval(glm::dvec2 xi) const;
+    double pdf(glm::dvec2 xi) const;
+    /// Draws xi from three uniforms in [0, 1): u_select picks the mixture
+    /// component, u the point within it.
+    LobeSample sample(double u_select, glm::dvec2 u) const;
+
+    /// A start point for the diffracted ray, world coordinates (m): a point
+    /// on an edge chosen with probability P_j / sum P, uniform along the part
+    /// of the piece inside the footprint, pushed outward along m^ by 1 % to
+    /// 25 % of the piece's length and downstream by R_f / 2 along d. Points
+    /// whose projection falls on the obstacle (a concave corner) are
+    /// redrawn (up to 16 times, with fresh numbers derived from u); empty if
+    /// none is found or the lobe is empty. The returned point's projection is
+    /// outside every projected triangle of the aperture.
+    std::optional<glm::dvec3> sample_exit_point(double u_select, glm::dvec2 u) const;
+
+    /// World direction for lobe direction xi (|xi| < 1), and back.
+    glm::dvec3 to_world(glm::dvec2 xi) const;
+    glm::dvec2 to_xi(const glm::dvec3& omega) const;
+
+    double intercepted_power() const { return aperture_.power; }  ///< P_A
+    double zeroth_order_power() const { return p0_hat_; }         ///< P0_hat (B.16)
+    double diffracted_ratio() const { return d_; }                ///< D (S3.1)
+    double quality() const { return q_; }                         ///< Q (S3.2)
+    /// P_j (S2.33) of every edge piece, in aperture().edges order.
+    const std::vector<double>& edge_powers() const { return edge_power_; }
+
+  private:
+    double mixture_pdf(glm::dvec2 xi) const;
+
+    Aperture aperture_;
+    LobeSettings settings_;
+    LobeSimd field_;  ///< the edges in SIMD form: eval's kernel
+    std::vector<double> edge_power_;
+    std::vector<double> edge_cdf_;     ///< edges.size() + 1 entries, P_j / sum P accumulated
+    std::vector<double> alpha1_odds_;  ///< q_j
+    double p0_hat_ = 0, d_ = 0, q_ = 0;
+};
+
+/// The whole-plane constant S_t(s) (t = 1, 2) of a piece whose mask is s
+/// times wider in canonical space (s = mask_length / |e| >= 1), interpolated
+/// in log s from lobe_tables.h; s beyond the table is clamped to its end.
+double lobe_constant(int term, double mask_scale);
+
+}  // namespace fsdiff::diffraction
