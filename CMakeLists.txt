@@ -102,6 +102,7 @@ add_executable(fsdiff
     src/cli/render_command.cpp
     src/cli/progress.cpp
     src/cli/parse.cpp
+    src/cli/output_paths.cpp
     src/cli/pattern_command.cpp
     src/cli/footprint_gather.cpp
     src/cli/lobe_report.cpp

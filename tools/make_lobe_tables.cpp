@@ -47,32 +47,32 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kS1Plane = 0.0046126588;
 constexpr double kS2Plane = 0.1245899603;
 
+// P_n(t) and P_n'(t) by the three-term recurrence.
+void legendre(int n, double t, double& p, double& dp) {
+    double p0 = 1.0, p1 = t;
+    for (int k = 2; k <= n; ++k) {
+        const double p2 = ((2.0 * k - 1.0) * t * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+    }
+    p = p1;
+    dp = n * (t * p1 - p0) / (t * t - 1.0);
+}
+
 // Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_n).
 void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
     x.assign(n, 0.0);
     w.assign(n, 0.0);
     for (int i = 0; i < n; ++i) {
-        double t = std::cos(kPi * (i + 0.75) / (n + 0.5));
+        double t = std::cos(kPi * (i + 0.75) / (n + 0.5)), p = 0.0, dp = 1.0;
         for (int it = 0; it < 100; ++it) {
-            double p0 = 1.0, p1 = t;
-            for (int k = 2; k <= n; ++k) {
-                const double p2 = ((2.0 * k - 1.0) * t * p1 - (k - 1.0) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            const double dp = n * (t * p1 - p0) / (t * t - 1.0);
-            const double dt = p1 / dp;
+            legendre(n, t, p, dp);
+            const double dt = p / dp;
             t -= dt;
             if (std::abs(dt) < 1e-16)
                 break;
         }
-        double p0 = 1.0, p1 = t;
-        for (int k = 2; k <= n; ++k) {
-            const double p2 = ((2.0 * k - 1.0) * t * p1 - (k - 1.0) * p0) / k;
-            p0 = p1;
-            p1 = p2;
-        }
-        const double dp = n * (t * p1 - p0) / (t * t - 1.0);
+        legendre(n, t, p, dp);
         x[i] = t;
         w[i] = 2.0 / ((1.0 - t * t) * dp * dp);
     }

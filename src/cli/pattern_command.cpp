@@ -12,6 +12,7 @@
 #include "cli/colormap.h"
 #include "cli/footprint_gather.h"
 #include "cli/lobe_report.h"
+#include "cli/output_paths.h"
 #include "cli/parse.h"
 #include "core/rng.h"
 #include "fsdiff/error.h"
@@ -92,16 +93,6 @@ std::uint64_t parse_count(const std::string& option, const std::string& text, st
     if (v < lo || v > hi)
         usage_error(option, expected, text);
     return v;
-}
-
-void require_extension(const std::string& option, const std::string& path, const std::string& ext) {
-    if (fs::path(path).extension() != ext)
-        throw Error(Error::Kind::Usage,
-                    option + ": expected a " + ext + " file name, got '" + path + "'");
-}
-
-std::string canonical(const std::string& path) {
-    return fs::weakly_canonical(fs::absolute(path)).string();
 }
 
 std::string format_vec(const glm::dvec3& v) {
@@ -196,11 +187,7 @@ Request parse_request(const PatternOptions& o) {
         require_extension("--samples-csv", o.samples_csv, ".csv");
         r.outputs.push_back(o.samples_csv);
     }
-    for (std::size_t i = 0; i < r.outputs.size(); ++i)
-        for (std::size_t j = 0; j < i; ++j)
-            if (canonical(r.outputs[i]) == canonical(r.outputs[j]))
-                throw Error(Error::Kind::Usage,
-                            r.outputs[i] + ": the same file is given for two outputs");
+    check_outputs_distinct(r.outputs, {});
     return r;
 }
 
@@ -303,12 +290,7 @@ int run_pattern(const PatternOptions& o, const std::atomic<bool>& cancel) {
     if (!o.quiet)
         for (const auto& w : scene->summary().warnings)
             std::fprintf(stderr, "warning: %s\n", w.c_str());
-    for (const auto& out : r.outputs)
-        for (const auto& in : scene->input_files())
-            if (canonical(out) == canonical(in))
-                throw Error(
-                    Error::Kind::Usage,
-                    out + ": output path is an input of the scene; refusing to overwrite it");
+    check_outputs_distinct(r.outputs, scene->input_files());
 
     const diffraction::ApertureSettings settings;
     diffraction::Beam beam;

@@ -7,6 +7,7 @@
 #include "diffraction/aperture.h"
 #include "tests/support/diffraction_shapes.h"
 #include "tests/support/fraunhofer_reference.h"
+#include "tests/support/lobe_configurations.h"
 
 using namespace fsdiff;
 using namespace fsdiff::diffraction;
@@ -15,12 +16,9 @@ namespace {
 
 constexpr double kLambda = 500e-9, kSigma = 25 * kLambda;
 
+// The beam of the lobe tests: along +z, lambda = 500 nm, sigma = 25 lambda.
 Beam test_beam() {
-    Beam beam;
-    beam.d = glm::dvec3(0, 0, 1);
-    beam.wavelength_m = kLambda;
-    beam.sigma_m = kSigma;
-    return beam;
+    return test::lobe_test_beam(25);
 }
 
 // sum |I_lobe - I_exact| / sum I_exact over an n x n grid of xi in

@@ -16,6 +16,7 @@
 #include "diffraction/lobe_simd.h"
 #include "hwy/targets.h"
 #include "tests/support/diffraction_shapes.h"
+#include "tests/support/lobe_configurations.h"
 
 using namespace fsdiff;
 using namespace fsdiff::diffraction;
@@ -94,12 +95,9 @@ std::vector<cdouble> reference_field(const std::vector<EdgePiece>& edges,
     return out;
 }
 
+// The beam of the lobe tests: along +z, lambda = 500 nm, sigma = 25 lambda.
 Beam test_beam() {
-    Beam beam;
-    beam.d = glm::dvec3(0, 0, 1);
-    beam.wavelength_m = kLambda;
-    beam.sigma_m = kSigma;
-    return beam;
+    return test::lobe_test_beam(25);
 }
 
 glm::dvec3 rotate_x(const glm::dvec3& v, double angle) {

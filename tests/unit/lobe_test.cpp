@@ -18,6 +18,15 @@ namespace {
 
 constexpr double kPiD = 3.14159265358979323846;
 
+// Plates at sigma = 25 lambda for the tests of the powers.
+std::vector<std::pair<const char*, std::vector<FootprintTriangle>>> plates() {
+    const double s = 25 * 500e-9;
+    return {
+        {"square plate 1.4 sigma", test::facing_rectangle(-0.7 * s, 0.7 * s, -0.7 * s, 0.7 * s)},
+        {"offset rectangle", test::facing_rectangle(0.3 * s, 1.7 * s, -0.6 * s, 0.7 * s)},
+        {"half plane", test::facing_rectangle(0.2 * s, 9 * s, -9 * s, 9 * s)}};
+}
+
 double min_edge_k_length(const Lobe& lobe) {
     double m = 1e300;
     for (const EdgePiece& e : lobe.aperture().edges)
@@ -125,12 +134,7 @@ TEST_CASE("lobe: pdf() integrates to 1 over the plane", "[diffraction]") {
 
 TEST_CASE("lobe: P0_hat is the integral of the Gaussian 0th-order estimate (B.14-B.16)",
           "[diffraction]") {
-    const double s = 25 * 500e-9;
-    const std::vector<std::pair<const char*, std::vector<FootprintTriangle>>> shapes = {
-        {"square plate", test::facing_rectangle(-0.7 * s, 0.7 * s, -0.7 * s, 0.7 * s)},
-        {"offset rectangle", test::facing_rectangle(0.3 * s, 1.7 * s, -0.6 * s, 0.7 * s)},
-        {"half plane", test::facing_rectangle(0.2 * s, 9 * s, -9 * s, 9 * s)}};
-    for (const auto& [name, tris] : shapes) {
+    for (const auto& [name, tris] : plates()) {
         const Lobe lobe(build_aperture(tris, test::lobe_test_beam(25)));
         REQUIRE_FALSE(lobe.empty());
         const Aperture& ap = lobe.aperture();
@@ -163,12 +167,7 @@ TEST_CASE("lobe: D against the quadrature of g over the propagating disk", "[dif
     // ALGORITHM.md section 4: int g_xi d^2xi is the true diffracted fraction;
     // D is the seed's estimate of it. Reported (docs/DIFFRACTION.md), with a
     // loose sanity bound: they describe the same light.
-    const double s = 25 * 500e-9;
-    const std::vector<std::pair<const char*, std::vector<FootprintTriangle>>> shapes = {
-        {"square plate 1.4 sigma", test::facing_rectangle(-0.7 * s, 0.7 * s, -0.7 * s, 0.7 * s)},
-        {"offset rectangle", test::facing_rectangle(0.3 * s, 1.7 * s, -0.6 * s, 0.7 * s)},
-        {"half plane", test::facing_rectangle(0.2 * s, 9 * s, -9 * s, 9 * s)}};
-    for (const auto& [name, tris] : shapes) {
+    for (const auto& [name, tris] : plates()) {
         const Lobe lobe(build_aperture(tris, test::lobe_test_beam(25)));
         const double integral = test::integrate_disk(
             [&](const glm::dvec2& xi) { return lobe.eval(xi); }, 1.0, 0.01, 60, 48, 1e-9);

@@ -20,6 +20,7 @@
 #include "diffraction/aperture.h"
 #include "diffraction/lobe_simd.h"
 #include "hwy/targets.h"
+#include "tests/support/lobe_configurations.h"
 
 using namespace fsdiff;
 using namespace fsdiff::diffraction;
@@ -134,12 +135,9 @@ std::vector<FootprintTriangle> grid_plate(int n, double x0, double x1, double y0
     return out;
 }
 
+// The beam of the lobe tests: along +z, lambda = 500 nm, sigma = 25 lambda.
 Beam bench_beam() {
-    Beam beam;
-    beam.d = glm::dvec3(0, 0, 1);
-    beam.wavelength_m = kLambda;
-    beam.sigma_m = kSigma;
-    return beam;
+    return test::lobe_test_beam(25);
 }
 
 }  // namespace
