@@ -24,6 +24,8 @@ set(FSDIFF_CORE_SOURCES
     src/core/warp.cpp
     src/geometry/embree_scene.cpp
     src/geometry/edge_adjacency.cpp
+    src/geometry/triangle_distance.cpp
+    src/geometry/footprint_query.cpp
     src/render/camera.cpp
     src/render/light.cpp
     src/render/light_sampler.cpp
@@ -131,6 +133,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/unit/shader_test.cpp
       tests/unit/ray_offset_test.cpp
       tests/unit/edge_adjacency_test.cpp
+      tests/unit/footprint_query_test.cpp
       tests/unit/gltf_loader_test.cpp
       tests/unit/cli_test.cpp
       tests/unit/pattern_cli_test.cpp

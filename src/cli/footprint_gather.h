@@ -21,12 +21,6 @@ struct Footprint {
     std::size_t meshes = 0;  ///< meshes with at least one triangle in the ball
 };
 
-/// Squared distance (m^2) from p to the closest point of the triangle
-/// (a, b, c), degenerate triangles included (Ericson, Real-Time Collision
-/// Detection, 5.1.5, in double precision).
-double squared_distance_to_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
-                                    const glm::dvec3& c);
-
 /// The triangles of `meshes` (world coordinates, m) within `radius` (m) of
 /// p. Neighbour normals come from each mesh's welded edge adjacency
 /// (geometry/edge_adjacency.h): an edge with no neighbour, or shared by

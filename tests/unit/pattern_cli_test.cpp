@@ -18,6 +18,7 @@
 #include "cli/footprint_gather.h"
 #include "diffraction/lobe.h"
 #include "fsdiff/image_io.h"
+#include "geometry/triangle_distance.h"
 #include "tests/support/cli_runner.h"
 #include "tests/support/stats.h"
 
@@ -112,7 +113,7 @@ TEST_CASE("pattern: the footprint gather keeps exactly the triangles that meet t
                 const glm::dvec3 q = a + (double(i) / n) * (b - a) + (double(j) / n) * (c - a);
                 best = std::min(best, glm::dot(p - q, p - q));
             }
-        const double exact = cli::squared_distance_to_triangle(p, a, b, c);
+        const double exact = fsdiff::squared_distance_to_triangle(p, a, b, c);
         CHECK(exact <= best + 1e-15);
         CHECK(std::sqrt(best) - std::sqrt(exact) < 4e-3);  // the sampling's spacing
     }

@@ -1,0 +1,64 @@
+// The footprint query of the diffraction lobe (ALGORITHM.md section 3,
+// step 1): every triangle of diffraction-enabled geometry, from every
+// mesh, that meets the ball B(p, R_f), found through Embree's BVH
+// (rtcPointQuery) and tested exactly in double precision.
+//
+// The common case is cheap. At construction every triangle edge is
+// classified once: it can be a silhouette for some beam direction only if
+// it is a mesh boundary, non-manifold, or a feature edge (its two faces are
+// not coplanar, geometry/edge_adjacency.h). An edge between coplanar faces
+// is never a silhouette (both faces are front or both back). A ball that
+// meets no candidate edge (a flat wall, the inside of a face) has no lobe:
+// gather() says so after the one BVH query, without building anything.
+//
+// Units: metres, world coordinates. Embree's BVH is in single precision;
+// the query radius is widened by the rounding of p to float, so no
+// triangle within the radius (computed in double) is missed.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "diffraction/aperture.h"
+#include "geometry/edge_adjacency.h"
+#include "geometry/embree_scene.h"
+
+namespace fsdiff {
+
+struct FootprintHit {
+    unsigned mesh = 0, triangle = 0;
+};
+
+struct FootprintGather {
+    std::vector<diffraction::FootprintTriangle> triangles;  ///< for build_aperture
+    std::vector<FootprintHit> hits;                         ///< the same triangles, by id
+    bool has_candidate_edge = false;  ///< a silhouette candidate edge meets the ball
+};
+
+class FootprintQuery {
+  public:
+    /// `diffracting[m]` enables mesh m; the scene and meshes must outlive
+    /// this object unchanged. Adjacency is built here (once per mesh).
+    FootprintQuery(const EmbreeScene& scene, const std::vector<Mesh>& meshes,
+                   const std::vector<bool>& diffracting, float feature_angle = 1e-3f);
+
+    /// Fills `out` with the enabled triangles within `radius` (m) of p;
+    /// returns false, with `out` empty, when no silhouette candidate edge
+    /// of them is within `radius` (then there is no lobe). Thread-safe.
+    bool gather(const glm::dvec3& p, double radius, FootprintGather& out) const;
+
+    const EdgeAdjacency& adjacency(unsigned mesh) const { return adjacency_[mesh]; }
+    /// Bit i set: edge i of the triangle can be a silhouette.
+    std::uint8_t candidate_edges(unsigned mesh, unsigned triangle) const {
+        return candidates_[mesh][triangle];
+    }
+
+  private:
+    const EmbreeScene& scene_;
+    const std::vector<Mesh>& meshes_;
+    std::vector<bool> enabled_;
+    std::vector<EdgeAdjacency> adjacency_;
+    std::vector<std::vector<std::uint8_t>> candidates_;
+};
+
+}  // namespace fsdiff
