@@ -13,16 +13,18 @@ glm::dvec3 to_double(const vec3& v) {
 
 }  // namespace
 
-Footprint gather_footprint(const std::vector<Mesh>& meshes, const glm::dvec3& p, double radius) {
+Footprint gather_footprint(const std::vector<Mesh>& meshes, const glm::dvec3& p,
+                           const glm::dvec3& d, double radius, double half_length) {
     Footprint out;
     const double r2 = radius * radius;
+    const glm::dvec3 s0 = p - half_length * d, s1 = p + half_length * d;
     for (const Mesh& mesh : meshes) {
         std::vector<std::size_t> hits;
         for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
             const glm::uvec3 tri = mesh.triangles[t];
-            if (squared_distance_to_triangle(p, to_double(mesh.positions[tri.x]),
-                                             to_double(mesh.positions[tri.y]),
-                                             to_double(mesh.positions[tri.z])) <= r2)
+            if (squared_distance_segment_triangle(s0, s1, to_double(mesh.positions[tri.x]),
+                                                  to_double(mesh.positions[tri.y]),
+                                                  to_double(mesh.positions[tri.z])) <= r2)
                 hits.push_back(t);
         }
         if (hits.empty())

@@ -19,6 +19,7 @@
 #include "fsdiff/image_io.h"
 #include "fsdiff/scene.h"
 #include "fsdiff/version.h"
+#include "geometry/footprint_query.h"
 #include "io/atomic_file.h"
 #include "render/scene_data.h"
 
@@ -299,7 +300,8 @@ int run_pattern(const PatternOptions& o, const std::atomic<bool>& cancel) {
     beam.wavelength_m = r.wavelength;
     beam.sigma_m = r.sigma;
     const double radius = settings.footprint_sigmas * r.sigma;
-    const Footprint footprint = gather_footprint(scene->data().meshes, r.point, radius);
+    const Footprint footprint = gather_footprint(scene->data().meshes, r.point, r.dir, radius,
+                                                 kFootprintDepthRadii * radius);
     const diffraction::Lobe lobe(diffraction::build_aperture(footprint.triangles, beam, settings));
     if (lobe.empty() && !o.quiet)
         std::fprintf(stderr,

@@ -1,6 +1,7 @@
 #include "diffraction/aperture.h"
 
 #include <cmath>
+#include <map>
 
 namespace fsdiff::diffraction {
 
@@ -135,6 +136,73 @@ glm::dvec2 slope_of(const glm::dvec3& n, const Aperture& frame) {
     return {-glm::dot(n, frame.t) / nd, -glm::dot(n, frame.b) / nd};
 }
 
+// The mask of a silhouette edge belongs to the whole straight edge it is
+// part of (ALGORITHM.md section 4), and a mesh cuts one straight edge into
+// many triangle edges (a tessellated plate). Silhouette edges that share an
+// endpoint and lie on one line are joined into chains; each edge gets the
+// chain's chord through the footprint disc, the lit part of the geometric
+// edge. Shared endpoints come from the same vertex, so their projections
+// are bitwise equal: an exact map finds them.
+void chain_mask_lengths(std::vector<Piece>& pieces, const Builder& b) {
+    struct Edge {
+        std::size_t piece;
+        int i;
+        glm::dvec2 from, to;
+    };
+    std::vector<Edge> edges;
+    for (std::size_t p = 0; p < pieces.size(); ++p)
+        for (int i = 0; i < 3; ++i)
+            if (pieces[p].silhouette[i])
+                edges.push_back(
+                    {p, i, b.project(pieces[p].v[i]), b.project(pieces[p].v[(i + 1) % 3])});
+    std::vector<std::size_t> parent(edges.size());
+    for (std::size_t e = 0; e < edges.size(); ++e)
+        parent[e] = e;
+    auto root = [&](std::size_t e) {
+        while (parent[e] != e)
+            e = parent[e] = parent[parent[e]];
+        return e;
+    };
+    std::map<std::pair<double, double>, std::vector<std::size_t>> at;
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+        at[{edges[e].from.x, edges[e].from.y}].push_back(e);
+        at[{edges[e].to.x, edges[e].to.y}].push_back(e);
+    }
+    auto direction = [&](std::size_t e) {
+        const glm::dvec2 d = edges[e].to - edges[e].from;
+        const double len = glm::length(d);
+        return len > 0.0 ? d / len : glm::dvec2(0.0);
+    };
+    for (const auto& [point, list] : at)
+        for (std::size_t x = 0; x < list.size(); ++x)
+            for (std::size_t y = x + 1; y < list.size(); ++y) {
+                const glm::dvec2 u = direction(list[x]), v = direction(list[y]);
+                if (std::abs(u.x * v.y - u.y * v.x) < 1e-9 && glm::dot(u, u) > 0.0)
+                    parent[root(list[x])] = root(list[y]);
+            }
+    // Each chain's extent along its line.
+    std::map<std::size_t, std::pair<double, double>> extent;
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+        const std::size_t r = root(e);
+        const glm::dvec2 o = edges[r].from, u = direction(r);
+        const double a = glm::dot(edges[e].from - o, u), c = glm::dot(edges[e].to - o, u);
+        auto it = extent.find(r);
+        if (it == extent.end())
+            extent[r] = {std::min(a, c), std::max(a, c)};
+        else
+            it->second = {std::min({it->second.first, a, c}), std::max({it->second.second, a, c})};
+    }
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+        const std::size_t r = root(e);
+        const glm::dvec2 o = edges[r].from, u = direction(r);
+        const auto [lo, hi] = extent[r];
+        const glm::dvec2 a = o + lo * u, c = o + hi * u;
+        double s0 = 0.0, s1 = 0.0;
+        pieces[edges[e].piece].mask_length[edges[e].i] =
+            clip_segment_to_disk(a, c, b.radius, s0, s1) ? (s1 - s0) * (hi - lo) : 0.0;
+    }
+}
+
 bool finite(const glm::dvec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
@@ -172,6 +240,9 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
     out.p = beam.p;
     out.footprint_radius = settings.footprint_sigmas * beam.sigma_m;
     Builder builder{beam, settings, out, settings.footprint_sigmas * beam.sigma_m};
+    std::vector<Piece> pieces;
+    std::vector<int> budgets;  // subdivision depth allowed per piece
+    pieces.reserve(triangles.size());
     for (const FootprintTriangle& tri : triangles) {
         Piece piece;
         bool ok = true;
@@ -194,16 +265,7 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
             piece.silhouette[i] =
                 !front_neighbour ||
                 glm::length(slope_of(*nn, out) - piece.slope) > settings.crease_slope_tolerance;
-            // The mask's edge is the part of the geometric edge the beam
-            // lights: its chord through the footprint disc. (An edge far
-            // longer than the footprint would otherwise get a mask far
-            // narrower than the 0th order it must remove.)
-            const glm::dvec2 ua = builder.project(piece.v[i]),
-                             ub = builder.project(piece.v[(i + 1) % 3]);
-            double s0 = 0.0, s1 = 0.0;
-            piece.mask_length[i] = clip_segment_to_disk(ua, ub, builder.radius, s0, s1)
-                                       ? (s1 - s0) * glm::length(ub - ua)
-                                       : 0.0;
+            piece.mask_length[i] = 0.0;  // set by chain_mask_lengths below
         }
         // The depth cap bounds work per footprint, not per triangle: a triangle
         // much larger than the footprint first gets the splits that bring it
@@ -216,8 +278,12 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
             longest > 2.0 * builder.radius
                 ? static_cast<int>(std::ceil(std::log2(longest / (2.0 * builder.radius))))
                 : 0;
-        builder.add(piece, settings.max_subdivision_depth + std::min(to_footprint, 40));
+        pieces.push_back(piece);
+        budgets.push_back(settings.max_subdivision_depth + std::min(to_footprint, 40));
     }
+    chain_mask_lengths(pieces, builder);
+    for (std::size_t i = 0; i < pieces.size(); ++i)
+        builder.add(pieces[i], budgets[i]);
     if (out.edges.empty()) {
         out.triangles.clear();
         return out;

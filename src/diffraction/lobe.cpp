@@ -182,7 +182,10 @@ std::optional<glm::dvec3> Lobe::sample_exit_point(double u_select, glm::dvec2 u)
             continue;
         const double len = glm::length(e.e);
         const glm::dvec2 m_hat(e.e.y / len, -e.e.x / len);
-        const glm::dvec2 q = a + (s0 + (s1 - s0) * uu.x) * e.e + (0.01 + 0.24 * uu.y) * len * m_hat;
+        const double along = s0 + (s1 - s0) * uu.x;  // 0 at v - e/2, 1 at v + e/2
+        const glm::dvec2 q = a + along * e.e + (0.01 + 0.24 * uu.y) * len * m_hat;
+        // The depth of the edge at that point (linear along it, slope g on its face).
+        const double z = e.z + (along - 0.5) * glm::dot(e.g, e.e);
         bool covered = false;
         for (const ProjectedTriangle& t : aperture_.triangles)
             if (inside_triangle(t, q)) {
@@ -191,8 +194,7 @@ std::optional<glm::dvec3> Lobe::sample_exit_point(double u_select, glm::dvec2 u)
             }
         if (covered)
             continue;
-        return aperture_.p + q.x * aperture_.t + q.y * aperture_.b +
-               0.5 * aperture_.footprint_radius * aperture_.d;
+        return aperture_.p + q.x * aperture_.t + q.y * aperture_.b + z * aperture_.d;
     }
     return std::nullopt;
 }

@@ -76,7 +76,9 @@ class Lobe {
     /// A start point for the diffracted ray, world coordinates (m): a point
     /// on an edge chosen with probability P_j / sum P, uniform along the part
     /// of the piece inside the footprint, pushed outward along m^ by 1 % to
-    /// 25 % of the piece's length and downstream by R_f / 2 along d. Points
+    /// 25 % of the piece's length, at the depth of the edge there (not R_f / 2
+    /// downstream of p, as the paper's code: a sloped edge can lie farther
+    /// downstream than that, and the ray would start behind it). Points
     /// whose projection falls on the obstacle (a concave corner) are
     /// redrawn (up to 16 times, with fresh numbers derived from u); empty if
     /// none is found or the lobe is empty. The returned point's projection is

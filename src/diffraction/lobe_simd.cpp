@@ -30,6 +30,8 @@ constexpr float kInvTwoPiF = 0.159154943f;
 // |zeta'|^2 below this is taken as zeta' = 0 (lobe_simd.h); its square
 // root is far above float underflow, so u = s^2 m2 / 6 stays normal.
 constexpr float kMinRadius2 = 1e-30f;
+// Largest |zeta_x'| / 2 handed to SinCos (accurate below 5e4, see there).
+constexpr float kMaxHalfZetaX = 2e4f;
 
 // sinc(y) = sum_n (-1)^n y^(2n) / (2n+1)!: through y^10, the first omitted
 // term is < 2e-10 for |y| < 1. SinCos uses it for sin(r) = r sinc(r).
@@ -132,6 +134,7 @@ HWY_INLINE void SumWaves(const float* HWY_RESTRICT f, std::size_t padded, std::s
     const auto one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f);
     const auto vxi2 = hn::Set(df, xi2), inv_two_pi = hn::Set(df, kInvTwoPiF);
     const auto min_r2 = hn::Set(df, kMinRadius2);
+    const auto max_y = hn::Set(df, kMaxHalfZetaX);
     for (std::size_t i = 0; i < n; i += hn::Lanes(df)) {
         const auto kex = hn::LoadU(df, ex + i), key = hn::LoadU(df, ey + i);
         const auto sx = hn::LoadU(df, xs_x + i), sy = hn::LoadU(df, xs_y + i);
@@ -142,14 +145,18 @@ HWY_INLINE void SumWaves(const float* HWY_RESTRICT f, std::size_t padded, std::s
         const auto m2 = hn::Min(hn::Mul(hn::LoadU(df, len2 + i), vxi2), r2);
         const auto u = hn::Mul(hn::LoadU(df, mask_coef + i), m2);
         const auto mask = hn::Sqrt(hn::Neg(hn::Expm1(df, hn::Neg(u))));
-        const auto valid = hn::Ge(r2, min_r2);
+        // Beyond the range of SinCos (|zeta_x'| / 2 >= kMaxHalfZetaX: a face
+        // nearly edge-on, |k e.(c g)| > 4e4) the wave is ~1e-9 of an edge's
+        // peak (alpha ~ 1 / |zeta'|^2): such lanes are skipped, before
+        // SinCos sees their argument.
+        const auto valid = hn::And(hn::Ge(r2, min_r2), hn::Lt(hn::Abs(hn::Mul(half, zx)), max_y));
         // zeta_y' mask / (2 pi |zeta'|^2): finite as zeta' -> 0, 0 at zeta' = 0.
         const auto common = hn::IfThenElseZero(
             valid, hn::Mul(hn::Mul(zy, mask), hn::Div(inv_two_pi, hn::IfThenElse(valid, r2, one))));
 
         // (cos(x/2) - sinc(x/2)) / x and sinc(x/2) at x = zeta_x': series
         // below |x/2| = 1 (cancellation), closed form above.
-        const auto y = hn::Mul(half, zx);
+        const auto y = hn::IfThenElseZero(valid, hn::Mul(half, zx));
         hn::Vec<decltype(df)> sin_y, cos_y;
         SinCos(df, y, sin_y, cos_y);
         const auto y2 = hn::Mul(y, y);
@@ -294,8 +301,8 @@ cdouble LobeSimd::field_scalar(glm::dvec2 xi) const {
         const float kex = f[kEx * n + j], key = f[kEy * n + j];
         const float zx = kex * sx + key * sy, zy = key * sx - kex * sy;
         const float r2 = zx * zx + zy * zy;
-        if (!(r2 >= kMinRadius2))
-            continue;  // zeta' = 0
+        if (!(r2 >= kMinRadius2) || !(std::abs(0.5f * zx) < kMaxHalfZetaX))
+            continue;  // zeta' = 0, or beyond the kernel's SinCos range (as the kernel)
         const float m2 = std::min(f[kLen2 * n + j] * xi2, r2);
         const float mask = std::sqrt(-std::expm1(-f[kMaskCoef * n + j] * m2));
         const float common = zy * mask / r2 * kInvTwoPiF;

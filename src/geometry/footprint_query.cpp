@@ -16,7 +16,7 @@ struct QueryState {
     const FootprintQuery* query;
     const std::vector<Mesh>* meshes;
     const std::vector<bool>* enabled;
-    glm::dvec3 p;
+    glm::dvec3 s0, s1;  // the axis segment
     double r2;
     FootprintGather* out;
 };
@@ -53,7 +53,8 @@ FootprintQuery::FootprintQuery(const EmbreeScene& scene, const std::vector<Mesh>
     }
 }
 
-bool FootprintQuery::gather(const glm::dvec3& p, double radius, FootprintGather& out) const {
+bool FootprintQuery::gather(const glm::dvec3& p, const glm::dvec3& d, double radius,
+                            double half_length, FootprintGather& out) const {
     out.triangles.clear();
     out.hits.clear();
     out.has_candidate_edge = false;
@@ -64,10 +65,12 @@ bool FootprintQuery::gather(const glm::dvec3& p, double radius, FootprintGather&
     q.y = static_cast<float>(p.y);
     q.z = static_cast<float>(p.z);
     const double shift = glm::length(glm::dvec3(q.x, q.y, q.z) - p);
-    q.radius = static_cast<float>((radius + shift) * (1.0 + 1e-5)) +
+    const double ball = radius + half_length;  // encloses the capsule
+    q.radius = static_cast<float>((ball + shift) * (1.0 + 1e-5)) +
                4.0f * std::numeric_limits<float>::min();
     q.time = 0.0f;
-    QueryState state{this, &meshes_, &enabled_, p, radius * radius, &out};
+    QueryState state{
+        this, &meshes_, &enabled_, p - half_length * d, p + half_length * d, radius * radius, &out};
     RTCPointQueryContext context;
     rtcInitPointQueryContext(&context);
     rtcPointQuery(
@@ -82,7 +85,7 @@ bool FootprintQuery::gather(const glm::dvec3& p, double radius, FootprintGather&
             const glm::dvec3 v[3] = {to_double(mesh.positions[idx.x]),
                                      to_double(mesh.positions[idx.y]),
                                      to_double(mesh.positions[idx.z])};
-            if (!(squared_distance_to_triangle(s->p, v[0], v[1], v[2]) <= s->r2))
+            if (!(squared_distance_segment_triangle(s->s0, s->s1, v[0], v[1], v[2]) <= s->r2))
                 return false;
             s->out->hits.push_back({m, t});
             if (!s->out->has_candidate_edge) {
@@ -91,7 +94,7 @@ bool FootprintQuery::gather(const glm::dvec3& p, double radius, FootprintGather&
                     if ((c >> i) & 1u)
                         s->out->has_candidate_edge =
                             s->out->has_candidate_edge ||
-                            squared_distance_to_segment(s->p, v[i], v[(i + 1) % 3]) <= s->r2;
+                            squared_distance_segments(s->s0, s->s1, v[i], v[(i + 1) % 3]) <= s->r2;
             }
             return false;  // the radius is not changed
         },

@@ -1,7 +1,18 @@
 // The footprint query of the diffraction lobe (ALGORITHM.md section 3,
 // step 1): every triangle of diffraction-enabled geometry, from every
-// mesh, that meets the ball B(p, R_f), found through Embree's BVH
-// (rtcPointQuery) and tested exactly in double precision.
+// mesh, that meets the footprint, found through Embree's BVH
+// (rtcPointQuery on the enclosing ball) and tested exactly in double
+// precision.
+//
+// The footprint is the capsule of radius R_f around the beam's axis
+// segment p + s d, |s| <= h (h = kFootprintDepthRadii R_f), not the ball
+// B(p, R_f) of ALGORITHM.md: the aperture is the obstacle's *projection*,
+// clipped to the disc |q| <= R_f, and on a face inclined by theta the ball
+// reaches only R_f cos(theta) in projection (R_f / 2 at 60 degrees). The
+// gathered part would then end inside the beam at an edge that nothing
+// emits (its neighbour is a front face outside the ball): a 60-degree half
+// plane lost 16 % of P_A and changed its lobe by 48 % (docs/DIFFRACTION.md).
+// h = 3 R_f covers the whole disc for faces inclined up to 71.6 degrees.
 //
 // The common case is cheap. At construction every triangle edge is
 // classified once: it can be a silhouette for some beam direction only if
@@ -25,6 +36,9 @@
 
 namespace fsdiff {
 
+/// Half-length of the footprint capsule along the beam, in units of R_f.
+constexpr double kFootprintDepthRadii = 3.0;
+
 struct FootprintHit {
     unsigned mesh = 0, triangle = 0;
 };
@@ -42,10 +56,12 @@ class FootprintQuery {
     FootprintQuery(const EmbreeScene& scene, const std::vector<Mesh>& meshes,
                    const std::vector<bool>& diffracting, float feature_angle = 1e-3f);
 
-    /// Fills `out` with the enabled triangles within `radius` (m) of p;
+    /// Fills `out` with the enabled triangles within `radius` (m) of the
+    /// axis segment p + s d, |s| <= half_length (m; d a unit vector);
     /// returns false, with `out` empty, when no silhouette candidate edge
-    /// of them is within `radius` (then there is no lobe). Thread-safe.
-    bool gather(const glm::dvec3& p, double radius, FootprintGather& out) const;
+    /// of them is that close (then there is no lobe). Thread-safe.
+    bool gather(const glm::dvec3& p, const glm::dvec3& d, double radius, double half_length,
+                FootprintGather& out) const;
 
     const EdgeAdjacency& adjacency(unsigned mesh) const { return adjacency_[mesh]; }
     /// Bit i set: edge i of the triangle can be a silhouette.

@@ -68,4 +68,59 @@ double squared_distance_to_segment(const glm::dvec3& p, const glm::dvec3& a, con
     return glm::dot(p - q, p - q);
 }
 
+double squared_distance_segments(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& q0,
+                                 const glm::dvec3& q1) {
+    const glm::dvec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+    const double a = glm::dot(d1, d1), e = glm::dot(d2, d2), f = glm::dot(d2, r);
+    double s = 0.0, t = 0.0;
+    if (a <= 0.0 && e <= 0.0) {
+        // both points
+    } else if (a <= 0.0) {
+        t = std::clamp(f / e, 0.0, 1.0);
+    } else {
+        const double c = glm::dot(d1, r);
+        if (e <= 0.0) {
+            s = std::clamp(-c / a, 0.0, 1.0);
+        } else {
+            const double b = glm::dot(d1, d2), denom = a * e - b * b;
+            s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+            t = (b * s + f) / e;
+            if (t < 0.0) {
+                t = 0.0;
+                s = std::clamp(-c / a, 0.0, 1.0);
+            } else if (t > 1.0) {
+                t = 1.0;
+                s = std::clamp((b - c) / a, 0.0, 1.0);
+            }
+        }
+    }
+    const glm::dvec3 x = p0 + s * d1 - (q0 + t * d2);
+    return glm::dot(x, x);
+}
+
+double squared_distance_segment_triangle(const glm::dvec3& s0, const glm::dvec3& s1,
+                                         const glm::dvec3& a, const glm::dvec3& b,
+                                         const glm::dvec3& c) {
+    // Does the segment pierce the triangle? Then the distance is 0.
+    const glm::dvec3 n = glm::cross(b - a, c - a);
+    const double h0 = glm::dot(n, s0 - a), h1 = glm::dot(n, s1 - a);
+    if ((h0 <= 0.0 && h1 >= 0.0) || (h0 >= 0.0 && h1 <= 0.0)) {
+        if (h0 != h1) {
+            const glm::dvec3 x = s0 + (h0 / (h0 - h1)) * (s1 - s0);
+            const double u = glm::dot(glm::cross(b - a, x - a), n),
+                         v = glm::dot(glm::cross(c - b, x - b), n),
+                         w = glm::dot(glm::cross(a - c, x - c), n);
+            if (u >= 0.0 && v >= 0.0 && w >= 0.0)
+                return 0.0;
+        }
+    }
+    // Otherwise the closest points involve an endpoint or a triangle edge.
+    double best = std::min(squared_distance_to_triangle(s0, a, b, c),
+                           squared_distance_to_triangle(s1, a, b, c));
+    best = std::min(best, squared_distance_segments(s0, s1, a, b));
+    best = std::min(best, squared_distance_segments(s0, s1, b, c));
+    best = std::min(best, squared_distance_segments(s0, s1, c, a));
+    return best;
+}
+
 }  // namespace fsdiff

@@ -1,6 +1,7 @@
 // Obstacles for diffraction tests, as FootprintTriangles.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "diffraction/aperture.h"
@@ -17,6 +18,29 @@ inline std::vector<diffraction::FootprintTriangle> facing_rectangle(
     const glm::dvec3 n(0, 0, -1);
     return {{{a, d, c}, {std::nullopt, std::nullopt, n}},   // edge c -> a is the diagonal
             {{a, c, b}, {n, std::nullopt, std::nullopt}}};  // edge a -> c is the diagonal
+}
+
+// An n x n grid over [x0, x1] x [y0, y1] at z = 0, facing a beam along +z,
+// as 2 n^2 triangles with their neighbours' normals (quad (i, j) is the
+// triangles (a, d, c) and (a, c, b), as facing_rectangle).
+inline std::vector<diffraction::FootprintTriangle> facing_grid(int n, double x0, double x1,
+                                                               double y0, double y1) {
+    const glm::dvec3 normal(0, 0, -1);
+    auto at = [&](int i, int j) {
+        return glm::dvec3(x0 + (x1 - x0) * i / n, y0 + (y1 - y0) * j / n, 0.0);
+    };
+    auto across = [&](bool inside) {
+        return inside ? std::optional<glm::dvec3>(normal) : std::nullopt;
+    };
+    std::vector<diffraction::FootprintTriangle> out;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            const glm::dvec3 a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+            // Edges a->d (left), d->c (top), c->a (diagonal); a->c, c->b (right), b->a (bottom).
+            out.push_back({{a, d, c}, {across(i > 0), across(j + 1 < n), normal}});
+            out.push_back({{a, c, b}, {normal, across(i + 1 < n), across(j > 0)}});
+        }
+    return out;
 }
 
 }  // namespace fsdiff::test

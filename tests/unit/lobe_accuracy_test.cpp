@@ -218,3 +218,21 @@ TEST_CASE("lobe vs exact Fraunhofer integral: a bent plate (a crease between fro
     CHECK(err <= 0.05);
     CHECK(dropped > 1.5 * err);
 }
+
+TEST_CASE("lobe vs exact Fraunhofer integral: the mesh's tessellation does not change the lobe",
+          "[diffraction]") {
+    // The offset rectangle as 1, 4 x 4 and 8 x 8 quads: the mask belongs to
+    // each straight edge as a whole (aperture.cpp, chain_mask_lengths), so
+    // the lobe must not depend on how the mesh cuts its edges.
+    const double x0 = 0.3 * kSigma, x1 = 1.7 * kSigma, y0 = -0.6 * kSigma, y1 = 0.7 * kSigma;
+    const auto exact = [&](glm::dvec2 xi) {
+        return test::psi_rectangle(x0, x1, y0, y1, 0.0, 2 * M_PI / kLambda, kSigma, xi);
+    };
+    const double single = lobe_error(test::facing_grid(1, x0, x1, y0, y1), exact, 0.25, 120);
+    for (int n : {4, 8}) {
+        const double e = lobe_error(test::facing_grid(n, x0, x1, y0, y1), exact, 0.25, 120);
+        INFO(n << " x " << n << " quads: error " << 100 * e << " % (one quad: " << 100 * single
+               << " %)");
+        CHECK(std::abs(e - single) < 0.003);
+    }
+}

@@ -217,3 +217,56 @@ TEST_CASE("lobe hard cases: reversing every edge leaves |psi|^2 unchanged", "[di
         CHECK(std::norm(g) == Approx(std::norm(f)).epsilon(1e-12));
     }
 }
+
+TEST_CASE("lobe hard cases: a face within 1e-9 of edge-on", "[diffraction]") {
+    // Its slope |g| ~ 1e9 puts zeta' far beyond any float phase reduction;
+    // the SIMD kernel must skip it rather than return NaN.
+    for (double g : {1e3, 1e6, 1e9}) {
+        INFO("slope " << g);
+        auto steep =
+            test::facing_rectangle(0.2 * kSigma, 1.5 * kSigma, -0.5 * kSigma, 0.8 * kSigma);
+        for (auto& t : steep) {
+            for (auto& v : t.v)
+                v.z = g * v.y;
+            for (auto& n : t.neighbour_normal)
+                if (n)
+                    n = glm::cross(t.v[1] - t.v[0], t.v[2] - t.v[0]);
+        }
+        auto scene =
+            test::facing_rectangle(-1.5 * kSigma, -0.2 * kSigma, -0.5 * kSigma, 0.8 * kSigma);
+        scene.insert(scene.end(), steep.begin(), steep.end());
+        const Lobe lobe(build_aperture(scene, beam_along({0, 0, 1})));
+        REQUIRE_FALSE(lobe.empty());
+        std::size_t steep_edges = 0;
+        for (const EdgePiece& e : lobe.aperture().edges)
+            steep_edges += glm::length(e.g) > 0.5 * g;
+        CHECK(steep_edges > 0);  // the steep face is in the lobe
+        check_sane(lobe);
+    }
+}
+
+TEST_CASE("lobe hard cases: continuous across the series / closed-form switch", "[diffraction]") {
+    // (cos(x/2) - sinc(x/2)) / x switches from its series to the closed form
+    // at |x| = 2, in the double reference and in the float SIMD kernel: both
+    // sides of the switch must agree with the neighbouring values.
+    for (double zy : {0.3, 2.0, 40.0}) {
+        for (double sign : {-1.0, 1.0}) {
+            const double below = sign * (2.0 - 1e-9), above = sign * (2.0 + 1e-9);
+            const MaskedAlphas a = masked_alphas(below, zy), b = masked_alphas(above, zy);
+            CHECK(std::abs(a.alpha1 - b.alpha1) <= 1e-8 * std::abs(a.alpha1));
+            CHECK(std::abs(a.alpha2 - b.alpha2) <= 1e-8 * std::abs(a.alpha2));
+        }
+    }
+    // The SIMD kernel on one edge whose zeta_x crosses 2 as xi moves.
+    EdgePiece e;
+    e.e = {1e-6, 0.0};
+    e.a = 1.0;
+    e.b = 0.4;
+    e.mask_length = 1e-6;
+    const double k = 2 * 3.14159265358979323846 / kLambda;
+    const LobeSimd simd({e}, k);
+    const double xi_switch = 2.0 / (k * 1e-6);  // zeta_x = k e_x xi_x = 2
+    const cdouble f0 = simd.field({xi_switch * (1 - 1e-6), 0.01}),
+                  f1 = simd.field({xi_switch * (1 + 1e-6), 0.01});
+    CHECK(std::abs(f0 - f1) <= 1e-5 * std::abs(f0));
+}

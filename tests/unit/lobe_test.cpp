@@ -163,10 +163,10 @@ TEST_CASE("lobe: P0_hat is the integral of the Gaussian 0th-order estimate (B.14
     }
 }
 
-TEST_CASE("lobe: D against the quadrature of g over the propagating disk", "[diffraction]") {
+TEST_CASE("lobe: D against the quadrature of g (a report, not a bound)", "[diffraction]") {
     // ALGORITHM.md section 4: int g_xi d^2xi is the true diffracted fraction;
-    // D is the seed's estimate of it. Reported (docs/DIFFRACTION.md), with a
-    // loose sanity bound: they describe the same light.
+    // D is the seed's estimate of it. This prints both (docs/DIFFRACTION.md
+    // has the table); the checks are sanity bounds only, not accuracy claims.
     for (const auto& [name, tris] : plates()) {
         const Lobe lobe(build_aperture(tris, test::lobe_test_beam(25)));
         const double integral = test::integrate_disk(
@@ -213,7 +213,7 @@ TEST_CASE("lobe: exit points are never on the projected obstacle", "[diffraction
             ++found;
             // World frame = lobe frame up to signs here (d = +z); test in world x, y.
             const glm::dvec3 local = *x - b.p;
-            CHECK(local.z == Approx(0.5 * rf));
+            CHECK(local.z == 0.0);  // the plates lie in z = 0: the edges' depth
             bool inside = false;
             for (const auto& r : c.rects)
                 inside = inside ||
@@ -224,4 +224,27 @@ TEST_CASE("lobe: exit points are never on the projected obstacle", "[diffraction
         }
         CHECK(found > 3900);
     }
+}
+
+TEST_CASE("lobe: exit points of a sloped plate start at the depth of its edges", "[diffraction]") {
+    // The plate tilted by 60 degrees (z = tan 60 y): every exit point lies
+    // where the edge it came from is, pushed sideways by at most 25 % of the
+    // piece, so its depth is within tan 60 times that push of the plane's.
+    const auto configs = test::lobe_configurations();
+    const Lobe& lobe = configs[3].second;
+    REQUIRE(std::string(configs[3].first) == "plate tilted by 60 degrees");
+    double longest = 0;
+    for (const EdgePiece& e : lobe.aperture().edges)
+        longest = std::max(longest, glm::length(e.e));
+    Rng rng(8, 8);
+    int found = 0;
+    for (int i = 0; i < 1000; ++i) {
+        const auto x = lobe.sample_exit_point(rng.uniform_double(),
+                                              {rng.uniform_double(), rng.uniform_double()});
+        if (!x)
+            continue;
+        ++found;
+        CHECK(std::abs(x->z - std::sqrt(3.0) * x->y) <= std::sqrt(3.0) * 0.25 * longest * 1.0001);
+    }
+    CHECK(found > 950);
 }

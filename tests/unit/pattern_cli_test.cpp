@@ -99,8 +99,9 @@ std::size_t lines_of(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("pattern: the footprint gather keeps exactly the triangles that meet the ball",
+TEST_CASE("pattern: the footprint gather keeps exactly the triangles that meet the footprint",
           "[pattern]") {
+    const glm::dvec3 kAxis(0, -1, 0);
     // Distance to a triangle against a dense barycentric sampling of it.
     const glm::dvec3 a(0, 0, 0), b(1, 0, 0), c(0.2, 1, 0.3);
     for (const glm::dvec3 p :
@@ -122,7 +123,7 @@ TEST_CASE("pattern: the footprint gather keeps exactly the triangles that meet t
     Mesh quad;
     quad.positions = {vec3(-1, 0, 1), vec3(1, 0, 1), vec3(1, 0, -1), vec3(-1, 0, -1)};
     quad.triangles = {glm::uvec3(0, 1, 2), glm::uvec3(0, 2, 3)};
-    const cli::Footprint f = cli::gather_footprint({quad}, kPoint, 0.075);
+    const cli::Footprint f = cli::gather_footprint({quad}, kPoint, kAxis, 0.075, 0.0);
     REQUIRE(f.triangles.size() == 1);
     CHECK(f.meshes == 1);
     CHECK(f.triangles[0].v[1] == glm::dvec3(1, 0, 1));
@@ -131,9 +132,15 @@ TEST_CASE("pattern: the footprint gather keeps exactly the triangles that meet t
     REQUIRE(f.triangles[0].neighbour_normal[2].has_value());
     CHECK(*f.triangles[0].neighbour_normal[2] == glm::dvec3(0, 4, 0));
     // A ball just reaching the diagonal (distance 1/sqrt(2)) takes both.
-    CHECK(cli::gather_footprint({quad}, kPoint, 0.7072).triangles.size() == 2);
-    CHECK(cli::gather_footprint({quad}, kPoint, 0.7071).triangles.size() == 1);
-    CHECK(cli::gather_footprint({quad}, glm::dvec3(0, 10, 0), 0.075).triangles.empty());
+    CHECK(cli::gather_footprint({quad}, kPoint, kAxis, 0.7072, 0.0).triangles.size() == 2);
+    CHECK(cli::gather_footprint({quad}, kPoint, kAxis, 0.7071, 0.0).triangles.size() == 1);
+    CHECK(cli::gather_footprint({quad}, glm::dvec3(0, 10, 0), kAxis, 0.075, 0.0).triangles.empty());
+    // The capsule: from 10 m above the quad, an axis of half-length 10.1 m
+    // along -y reaches it; 9.9 m does not.
+    CHECK(cli::gather_footprint({quad}, glm::dvec3(0.9, 10, 0.9), kAxis, 0.075, 10.1)
+              .triangles.size() == 1);
+    CHECK(cli::gather_footprint({quad}, glm::dvec3(0.9, 10, 0.9), kAxis, 0.075, 9.9)
+              .triangles.empty());
 }
 
 TEST_CASE("pattern: a plate half covering the footprint", "[pattern][cli]") {

@@ -20,6 +20,7 @@
 #include "diffraction/aperture.h"
 #include "diffraction/lobe_simd.h"
 #include "hwy/targets.h"
+#include "tests/support/diffraction_shapes.h"
 #include "tests/support/lobe_configurations.h"
 
 using namespace fsdiff;
@@ -113,28 +114,6 @@ std::vector<glm::dvec2> random_directions(std::size_t n, std::mt19937_64& rng) {
     return out;
 }
 
-// An n x n grid over [x0, x1] x [y0, y1] at z = 0, facing a beam along +z,
-// as 2 n^2 triangles with their neighbours' normals (quad (i, j) is the
-// triangles (a, d, c) and (a, c, b) of tests/support/diffraction_shapes.h).
-std::vector<FootprintTriangle> grid_plate(int n, double x0, double x1, double y0, double y1) {
-    const glm::dvec3 normal(0, 0, -1);
-    auto at = [&](int i, int j) {
-        return glm::dvec3(x0 + (x1 - x0) * i / n, y0 + (y1 - y0) * j / n, 0.0);
-    };
-    auto across = [&](bool inside) {
-        return inside ? std::optional<glm::dvec3>(normal) : std::nullopt;
-    };
-    std::vector<FootprintTriangle> out;
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) {
-            const glm::dvec3 a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
-            // Edges a->d (left), d->c (top), c->a (diagonal); a->c, c->b (right), b->a (bottom).
-            out.push_back({{a, d, c}, {across(i > 0), across(j + 1 < n), normal}});
-            out.push_back({{a, c, b}, {normal, across(i + 1 < n), across(j > 0)}});
-        }
-    return out;
-}
-
 // The beam of the lobe tests: along +z, lambda = 500 nm, sigma = 25 lambda.
 Beam bench_beam() {
     return test::lobe_test_beam(25);
@@ -204,13 +183,14 @@ int main(int argc, char** argv) {
     std::vector<Case> cases;
     for (int n : {1, 2, 4, 8, 16, 32})
         // A 4 sigma square plate over most of the footprint, its corner near the centre.
-        cases.push_back({"plate, " + std::to_string(n) + "x" + std::to_string(n) + " grid",
-                         grid_plate(n, -0.5 * kSigma, 3.5 * kSigma, -0.7 * kSigma, 3.3 * kSigma)});
+        cases.push_back(
+            {"plate, " + std::to_string(n) + "x" + std::to_string(n) + " grid",
+             test::facing_grid(n, -0.5 * kSigma, 3.5 * kSigma, -0.7 * kSigma, 3.3 * kSigma)});
     // A 1 m wall whose edge passes through the beam: a footprint 75 um wide
     // on triangles 1 m long (the splits down to the footprint's size).
-    cases.push_back({"1 m wall, 2 triangles", grid_plate(1, 0.0, 1.0, -0.5, 0.5)});
+    cases.push_back({"1 m wall, 2 triangles", test::facing_grid(1, 0.0, 1.0, -0.5, 0.5)});
     // The same wall as 2048 triangles of 3 cm: all but two culled by distance.
-    cases.push_back({"1 m wall, 32x32 grid", grid_plate(32, 0.0, 1.0, -0.5, 0.5)});
+    cases.push_back({"1 m wall, 32x32 grid", test::facing_grid(32, 0.0, 1.0, -0.5, 0.5)});
     for (const Case& c : cases) {
         Aperture ap;
         const double t = time_median(reps, [&] {
