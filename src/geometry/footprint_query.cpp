@@ -1,6 +1,8 @@
 #include "geometry/footprint_query.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "geometry/triangle_distance.h"
 
@@ -18,8 +20,33 @@ struct QueryState {
     const std::vector<bool>* enabled;
     glm::dvec3 s0, s1;  // the axis segment
     double r2;
-    FootprintGather* out;
+    std::vector<FootprintHit>* maybe;  // enabled triangles near the capsule (unfiltered)
+    bool found = false;                // a candidate edge lies in the capsule
 };
+
+glm::dvec3 vertex(const Mesh& mesh, unsigned t, int i) {
+    return to_double(mesh.positions[mesh.triangles[t][i]]);
+}
+
+// Called by Embree for every triangle whose BVH box meets a query ball. Only
+// triangles with candidate edges are tested exactly here; the others wait
+// until a candidate is known to exist (the skip costs no exact tests).
+bool visit(RTCPointQueryFunctionArguments* args) {
+    auto* s = static_cast<QueryState*>(args->userPtr);
+    const unsigned m = args->geomID, t = args->primID;
+    if (!(*s->enabled)[m])
+        return false;
+    s->maybe->push_back({m, t});
+    if (s->found)
+        return false;
+    const std::uint8_t c = s->query->candidate_edges(m, t);
+    const Mesh& mesh = (*s->meshes)[m];
+    for (int i = 0; i < 3 && !s->found; ++i)
+        if ((c >> i) & 1u)
+            s->found = squared_distance_segments(s->s0, s->s1, vertex(mesh, t, i),
+                                                 vertex(mesh, t, (i + 1) % 3)) <= s->r2;
+    return false;  // the radius is not changed
+}
 
 }  // namespace
 
@@ -58,50 +85,51 @@ bool FootprintQuery::gather(const glm::dvec3& p, const glm::dvec3& d, double rad
     out.triangles.clear();
     out.hits.clear();
     out.has_candidate_edge = false;
-    // The BVH works on float positions: widen the radius by the rounding of
-    // p (and a relative margin for Embree's own sphere-box test).
-    RTCPointQuery q;
-    q.x = static_cast<float>(p.x);
-    q.y = static_cast<float>(p.y);
-    q.z = static_cast<float>(p.z);
-    const double shift = glm::length(glm::dvec3(q.x, q.y, q.z) - p);
-    const double ball = radius + half_length;  // encloses the capsule
-    q.radius = static_cast<float>((ball + shift) * (1.0 + 1e-5)) +
-               4.0f * std::numeric_limits<float>::min();
-    q.time = 0.0f;
+    // The capsule is covered by balls along the axis, step <= R_f apart, of
+    // radius sqrt(R_f^2 + (step / 2)^2): one enclosing ball would visit the
+    // whole of a wall the capsule crosses. The BVH works on float positions:
+    // each radius is widened by the rounding of its centre (and a relative
+    // margin for Embree's own sphere-box test).
+    const int steps =
+        radius > 0.0 && half_length > 0.0
+            ? static_cast<int>(std::min(std::ceil(2.0 * half_length / radius), 1024.0))
+            : 0;
+    const double step = steps > 0 ? 2.0 * half_length / steps : 0.0;
+    const double ball = std::sqrt(radius * radius + 0.25 * step * step);
+    std::vector<FootprintHit> maybe;
     QueryState state{
-        this, &meshes_, &enabled_, p - half_length * d, p + half_length * d, radius * radius, &out};
-    RTCPointQueryContext context;
-    rtcInitPointQueryContext(&context);
-    rtcPointQuery(
-        scene_.handle(), &q, &context,
-        [](RTCPointQueryFunctionArguments* args) -> bool {
-            auto* s = static_cast<QueryState*>(args->userPtr);
-            const unsigned m = args->geomID, t = args->primID;
-            if (!(*s->enabled)[m])
-                return false;
-            const Mesh& mesh = (*s->meshes)[m];
-            const glm::uvec3 idx = mesh.triangles[t];
-            const glm::dvec3 v[3] = {to_double(mesh.positions[idx.x]),
-                                     to_double(mesh.positions[idx.y]),
-                                     to_double(mesh.positions[idx.z])};
-            if (!(squared_distance_segment_triangle(s->s0, s->s1, v[0], v[1], v[2]) <= s->r2))
-                return false;
-            s->out->hits.push_back({m, t});
-            if (!s->out->has_candidate_edge) {
-                const std::uint8_t c = s->query->candidate_edges(m, t);
-                for (int i = 0; i < 3; ++i)
-                    if ((c >> i) & 1u)
-                        s->out->has_candidate_edge =
-                            s->out->has_candidate_edge ||
-                            squared_distance_segments(s->s0, s->s1, v[i], v[(i + 1) % 3]) <= s->r2;
-            }
-            return false;  // the radius is not changed
-        },
-        &state);
-    if (!out.has_candidate_edge) {
-        out.hits.clear();
+        this,  &meshes_, &enabled_, p - half_length * d, p + half_length * d, radius * radius,
+        &maybe};
+    for (int k = 0; k <= steps; ++k) {
+        const glm::dvec3 c = p + (-half_length + k * step) * d;
+        RTCPointQuery q;
+        q.x = static_cast<float>(c.x);
+        q.y = static_cast<float>(c.y);
+        q.z = static_cast<float>(c.z);
+        const double shift = glm::length(glm::dvec3(q.x, q.y, q.z) - c);
+        q.radius = static_cast<float>((ball + shift) * (1.0 + 1e-5)) +
+                   4.0f * std::numeric_limits<float>::min();
+        q.time = 0.0f;
+        RTCPointQueryContext context;
+        rtcInitPointQueryContext(&context);
+        rtcPointQuery(scene_.handle(), &q, &context, visit, &state);
+    }
+    out.has_candidate_edge = state.found;
+    if (!state.found)
         return false;
+    // A lobe: keep the triangles that truly meet the capsule, each once.
+    std::sort(maybe.begin(), maybe.end(), [](const FootprintHit& a, const FootprintHit& b) {
+        return a.mesh != b.mesh ? a.mesh < b.mesh : a.triangle < b.triangle;
+    });
+    for (std::size_t i = 0; i < maybe.size(); ++i) {
+        if (i > 0 && maybe[i].mesh == maybe[i - 1].mesh &&
+            maybe[i].triangle == maybe[i - 1].triangle)
+            continue;
+        const Mesh& mesh = meshes_[maybe[i].mesh];
+        const unsigned t = maybe[i].triangle;
+        if (squared_distance_segment_triangle(state.s0, state.s1, vertex(mesh, t, 0),
+                                              vertex(mesh, t, 1), vertex(mesh, t, 2)) <= state.r2)
+            out.hits.push_back(maybe[i]);
     }
     out.triangles.reserve(out.hits.size());
     for (const FootprintHit& h : out.hits) {

@@ -19,6 +19,7 @@
 
 #include "diffraction/aperture.h"
 #include "diffraction/lobe_simd.h"
+#include "geometry/footprint_query.h"
 #include "hwy/targets.h"
 #include "tests/support/diffraction_shapes.h"
 #include "tests/support/lobe_configurations.h"
@@ -201,6 +202,52 @@ int main(int argc, char** argv) {
         });
         std::printf("| %s | %zu | %zu | %zu | %.1f |\n", c.name.c_str(), c.tris.size(),
                     ap.triangles.size(), ap.edges.size(), 1e6 * t / 20);
+    }
+
+    // The footprint query (geometry/footprint_query.h) at 3.5 GHz (lambda =
+    // 8.6 cm, sigma = 25 lambda = 2.1 m, R_f = 6.4 m, capsule half-length
+    // 3 R_f) on a 40 m x 40 m wall of 64 x 64 quads (8192 triangles):
+    // footprints inside the wall (no candidate edge: the skip) and at its edge.
+    std::printf("\n## Footprint query, median of %d (40 m wall, 8192 triangles, R_f = 6.4 m)\n\n",
+                reps);
+    std::printf("| where | lobe | triangles gathered | time, us |\n|---|---|---|---|\n");
+    Mesh wall;
+    wall.name = "wall";
+    const int n = 64;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i)
+            wall.positions.push_back(vec3(40.0f * i / n - 20.0f, 40.0f * j / n - 20.0f, 0.0f));
+    auto id = [&](int i, int j) { return static_cast<unsigned>(j * (n + 1) + i); };
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            wall.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+            wall.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        }
+    const std::vector<Mesh> meshes = {wall};
+    EmbreeScene scene;
+    scene.build(meshes);
+    const FootprintQuery query(scene, meshes, {true});
+    const double rf = 3 * 25 * 0.0857;
+    struct Where {
+        const char* name;
+        glm::dvec3 centre;
+    };
+    for (const Where& w : {Where{"inside the wall (skipped)", {0.0, 0.0, 0.0}},
+                           Where{"4 m from its edge", {16.0, 0.0, 0.0}}}) {
+        std::uniform_real_distribution<double> jitter(-1.0, 1.0);
+        std::vector<glm::dvec3> points(1000);
+        for (auto& q : points)
+            q = w.centre + glm::dvec3(jitter(rng), jitter(rng), 0.0);
+        FootprintGather g;
+        bool lobe = false;
+        const double t = time_median(reps, [&] {
+            for (const glm::dvec3& q : points) {
+                lobe = query.gather(q, {0, 0, 1}, rf, kFootprintDepthRadii * rf, g);
+                sink += double(g.triangles.size());
+            }
+        });
+        std::printf("| %s | %s | %zu | %.2f |\n", w.name, lobe ? "yes" : "no", g.triangles.size(),
+                    1e6 * t / double(points.size()));
     }
     std::printf("\n(checksum %g)\n", std::abs(sink));
     return 0;
