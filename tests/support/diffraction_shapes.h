@@ -43,4 +43,16 @@ inline std::vector<diffraction::FootprintTriangle> facing_grid(int n, double x0,
     return out;
 }
 
+/// Tilts a flat plate (z = const, neighbours within the plate) into the plane
+/// z = g y: the projection along z is unchanged, the depth gradient is (0, g).
+inline void tilt_by_slope(std::vector<diffraction::FootprintTriangle>& plate, double g) {
+    for (auto& t : plate) {
+        for (auto& v : t.v)
+            v.z = g * v.y;
+        for (auto& n : t.neighbour_normal)
+            if (n)
+                n = glm::cross(t.v[1] - t.v[0], t.v[2] - t.v[0]);  // the same plane
+    }
+}
+
 }  // namespace fsdiff::test

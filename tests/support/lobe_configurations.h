@@ -68,14 +68,7 @@ inline std::vector<std::pair<const char*, diffraction::Lobe>> lobe_configuration
     // The plate: the rectangle [0.3, 1.7] x [-0.6, 0.7] sigma rotated about x
     // so that y -> (y, y tan 60) (its projection is the rectangle).
     auto plate = facing_rectangle(0.3 * s, 1.7 * s, -0.6 * s, 0.7 * s);
-    const double g = std::tan(3.14159265358979323846 / 3);
-    for (auto& t : plate) {
-        for (auto& v : t.v)
-            v.z = g * v.y;
-        for (auto& n : t.neighbour_normal)
-            if (n)
-                n = glm::cross(t.v[1] - t.v[0], t.v[2] - t.v[0]);
-    }
+    tilt_by_slope(plate, std::tan(3.14159265358979323846 / 3));
     out.emplace_back("plate tilted by 60 degrees",
                      Lobe(build_aperture(plate, lobe_test_beam(5.0), ApertureSettings{})));
     return out;

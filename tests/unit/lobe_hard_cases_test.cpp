@@ -225,13 +225,7 @@ TEST_CASE("lobe hard cases: a face within 1e-9 of edge-on", "[diffraction]") {
         INFO("slope " << g);
         auto steep =
             test::facing_rectangle(0.2 * kSigma, 1.5 * kSigma, -0.5 * kSigma, 0.8 * kSigma);
-        for (auto& t : steep) {
-            for (auto& v : t.v)
-                v.z = g * v.y;
-            for (auto& n : t.neighbour_normal)
-                if (n)
-                    n = glm::cross(t.v[1] - t.v[0], t.v[2] - t.v[0]);
-        }
+        test::tilt_by_slope(steep, g);
         auto scene =
             test::facing_rectangle(-1.5 * kSigma, -0.2 * kSigma, -0.5 * kSigma, 0.8 * kSigma);
         scene.insert(scene.end(), steep.begin(), steep.end());
