@@ -1,8 +1,8 @@
 // The footprint query of the diffraction lobe (ALGORITHM.md section 3,
 // step 1): every triangle of diffraction-enabled geometry, from every
 // mesh, that meets the footprint, found through Embree's BVH
-// (rtcPointQuery on the enclosing ball) and tested exactly in double
-// precision.
+// (rtcPointQuery with balls along the beam axis) and tested exactly in
+// double precision.
 //
 // The footprint is the capsule of radius R_f around the beam's axis
 // segment p + s d, |s| <= h (h = kFootprintDepthRadii R_f), not the ball
@@ -18,8 +18,8 @@
 // classified once: it can be a silhouette for some beam direction only if
 // it is a mesh boundary, non-manifold, or a feature edge (its two faces are
 // not coplanar, geometry/edge_adjacency.h). An edge between coplanar faces
-// is never a silhouette (both faces are front or both back). A ball that
-// meets no candidate edge (a flat wall, the inside of a face) has no lobe:
+// is never a silhouette (both faces are front or both back). A footprint
+// that meets no candidate edge (a flat wall, the inside of a face) has no lobe:
 // gather() says so after the one BVH query, without building anything.
 //
 // Units: metres, world coordinates. Embree's BVH is in single precision;
@@ -46,7 +46,7 @@ struct FootprintHit {
 struct FootprintGather {
     std::vector<diffraction::FootprintTriangle> triangles;  ///< for build_aperture
     std::vector<FootprintHit> hits;                         ///< the same triangles, by id
-    bool has_candidate_edge = false;  ///< a silhouette candidate edge meets the ball
+    bool has_candidate_edge = false;  ///< a silhouette candidate edge meets the footprint
 };
 
 class FootprintQuery {
