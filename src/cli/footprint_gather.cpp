@@ -1,6 +1,7 @@
 #include "cli/footprint_gather.h"
 
 #include "geometry/edge_adjacency.h"
+#include "geometry/footprint_query.h"
 #include "geometry/triangle_distance.h"
 
 namespace fsdiff::cli {
@@ -30,20 +31,11 @@ Footprint gather_footprint(const std::vector<Mesh>& meshes, const glm::dvec3& p,
         if (hits.empty())
             continue;
         ++out.meshes;
-        // Adjacency over the whole mesh: a neighbour outside the ball still
+        // Adjacency over the whole mesh: a neighbour outside the footprint still
         // decides whether a shared edge is a silhouette.
         const EdgeAdjacency adjacency = build_edge_adjacency(mesh);
-        for (const std::size_t t : hits) {
-            diffraction::FootprintTriangle ft;
-            for (int i = 0; i < 3; ++i) {
-                ft.v[i] = to_double(mesh.positions[mesh.triangles[t][i]]);
-                const int n = adjacency.neighbour[t][i];
-                if (n >= 0)  // kBoundary and kNonManifold are negative: boundary
-                    ft.neighbour_normal[i] =
-                        to_double(mesh.area_normal(static_cast<std::size_t>(n)));
-            }
-            out.triangles.push_back(ft);
-        }
+        for (const std::size_t t : hits)
+            out.triangles.push_back(footprint_triangle(mesh, adjacency, t));
     }
     return out;
 }

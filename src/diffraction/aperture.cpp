@@ -12,8 +12,8 @@ constexpr double kTwoPi = 6.283185307179586476925286766559;
 // A piece during subdivision: local 3D vertices (relative to p), the depth
 // gradient of its face and, per edge i (v[i] -> v[i+1]), whether it lies on
 // an edge that carries a wave (a silhouette, or a crease between front faces
-// of different slope) and the projected length of that whole geometric edge
-// (for the mask).
+// of different slope) and the mask length of that whole geometric edge
+// (chain_mask_lengths).
 struct Piece {
     std::array<glm::dvec3, 3> v;
     std::array<bool, 3> silhouette;
@@ -203,6 +203,13 @@ void chain_mask_lengths(std::vector<Piece>& pieces, const Builder& b) {
     }
 }
 
+// A front face: its normal n (any length) faces the beam. Within 1e-12 of
+// edge-on the sign of n.d is rounding noise (the side of a box aligned with
+// the beam), and the face counts as seen edge-on: not front.
+bool is_front(const glm::dvec3& n, const glm::dvec3& d) {
+    return glm::dot(n, d) < -1e-12 * glm::length(n);
+}
+
 bool finite(const glm::dvec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
@@ -239,7 +246,7 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
     out.sigma = beam.sigma_m;
     out.p = beam.p;
     out.footprint_radius = settings.footprint_sigmas * beam.sigma_m;
-    Builder builder{beam, settings, out, settings.footprint_sigmas * beam.sigma_m};
+    Builder builder{beam, settings, out, out.footprint_radius};
     std::vector<Piece> pieces;
     std::vector<int> budgets;  // subdivision depth allowed per piece
     pieces.reserve(triangles.size());
@@ -251,9 +258,8 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
             ok = ok && finite(piece.v[i]);
         }
         const glm::dvec3 n = glm::cross(piece.v[1] - piece.v[0], piece.v[2] - piece.v[0]);
-        // Front faces only; a face within 1e-12 of edge-on has a sign of n.d
-        // that is rounding noise (the side of a box aligned with the beam).
-        if (!ok || !(glm::dot(n, n) > 0.0) || !(glm::dot(n, out.d) < -1e-12 * glm::length(n)))
+        // Front faces only (is_front).
+        if (!ok || !(glm::dot(n, n) > 0.0) || !is_front(n, out.d))
             continue;  // degenerate or back face
         piece.slope = slope_of(n, out);
         for (int i = 0; i < 3; ++i) {
@@ -261,7 +267,7 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
             // Silhouette: no neighbour, or the neighbour is not a front face
             // (same test). A crease between front faces of different slope
             // carries a wave from each face (edge_wave.h).
-            const bool front_neighbour = nn && glm::dot(*nn, out.d) < -1e-12 * glm::length(*nn);
+            const bool front_neighbour = nn && is_front(*nn, out.d);
             piece.silhouette[i] =
                 !front_neighbour ||
                 glm::length(slope_of(*nn, out) - piece.slope) > settings.crease_slope_tolerance;

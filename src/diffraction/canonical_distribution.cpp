@@ -3,23 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/discrete_cdf.h"
 #include "diffraction/lobe_tables.h"
 
 namespace fsdiff::diffraction {
-
-namespace {
-
-// Index i with cdf[i] <= x < cdf[i + 1] among cdf[0..n], skipping empty bins.
-int find_bin(const double* cdf, int n, double x) {
-    const double* it = std::upper_bound(cdf, cdf + n + 1, x);
-    int i = static_cast<int>(it - cdf) - 1;
-    i = std::clamp(i, 0, n - 1);
-    while (i > 0 && !(cdf[i + 1] > cdf[i]))
-        --i;  // x hit the top of the range: take the last non-empty bin
-    return i;
-}
-
-}  // namespace
 
 const CanonicalDistribution& CanonicalDistribution::get(int term) {
     static const CanonicalDistribution one(tables::kQuadrantCells1);
@@ -60,11 +47,12 @@ glm::dvec2 CanonicalDistribution::sample(glm::dvec2 u) const {
     const double sx = u.x < 0.5 ? -1.0 : 1.0, sy = u.y < 0.5 ? -1.0 : 1.0;
     u.x = u.x < 0.5 ? 2.0 * u.x : 2.0 * u.x - 1.0;
     u.y = u.y < 0.5 ? 2.0 * u.y : 2.0 * u.y - 1.0;
-    const int iy = find_bin(row_cdf_.data(), n_, u.y);
+    const int iy =
+        static_cast<int>(find_cdf_bin(row_cdf_.data(), static_cast<std::size_t>(n_), u.y));
     const double row_lo = row_cdf_[iy], row_hi = row_cdf_[iy + 1];
     const double fy = std::clamp((u.y - row_lo) / (row_hi - row_lo), 0.0, 1.0);
     const double* cdf = &cell_cdf_[static_cast<size_t>(iy) * (n_ + 1)];
-    const int ix = find_bin(cdf, n_, u.x);
+    const int ix = static_cast<int>(find_cdf_bin(cdf, static_cast<std::size_t>(n_), u.x));
     const double fx = std::clamp((u.x - cdf[ix]) / (cdf[ix + 1] - cdf[ix]), 0.0, 1.0);
     // Uniform in u inside the cell; the fractions of both searches are reused
     // (they are uniform on [0, 1) given the cell).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/discrete_cdf.h"
 #include "diffraction/canonical_distribution.h"
 #include "diffraction/lobe_tables.h"
 
@@ -21,17 +22,6 @@ double fract(double x) {
 // coherently to that edge's pattern, n times narrower than a piece's own.
 double proposal_length(const EdgePiece& e) {
     return std::max(e.mask_length, glm::length(e.e));
-}
-
-// Index j with cdf[j] <= x < cdf[j + 1] among n bins, skipping empty bins.
-std::size_t find_edge(const std::vector<double>& cdf, double x) {
-    const std::size_t n = cdf.size() - 1;
-    auto it = std::upper_bound(cdf.begin(), cdf.end(), x);
-    std::size_t j = it == cdf.begin() ? 0 : static_cast<std::size_t>(it - cdf.begin()) - 1;
-    j = std::min(j, n - 1);
-    while (j > 0 && !(cdf[j + 1] > cdf[j]))
-        --j;
-    return j;
 }
 
 bool inside_triangle(const ProjectedTriangle& t, glm::dvec2 q) {
@@ -152,7 +142,7 @@ LobeSample Lobe::sample(double u_select, glm::dvec2 u) const {
         out.xi = {r * std::cos(phi), r * std::sin(phi)};
     } else {
         const double v = std::min((u_select - defensive) / (1.0 - defensive), 1.0);
-        const std::size_t j = find_edge(edge_cdf_, v);
+        const std::size_t j = find_cdf_bin(edge_cdf_.data(), edge_cdf_.size() - 1, v);
         const double within = (v - edge_cdf_[j]) / (edge_cdf_[j + 1] - edge_cdf_[j]);
         const int term = within < alpha1_odds_[j] ? 1 : 2;
         const glm::dvec2 zeta = CanonicalDistribution::get(term).sample(u);
@@ -175,7 +165,8 @@ std::optional<glm::dvec3> Lobe::sample_exit_point(double u_select, glm::dvec2 u)
         const double us = fract(u_select + 0.6180339887498949 * attempt);
         const glm::dvec2 uu(fract(u.x + 0.7548776662466927 * attempt),
                             fract(u.y + 0.5698402909980532 * attempt));
-        const EdgePiece& e = aperture_.edges[find_edge(edge_cdf_, us)];
+        const EdgePiece& e =
+            aperture_.edges[find_cdf_bin(edge_cdf_.data(), edge_cdf_.size() - 1, us)];
         double s0 = 0, s1 = 0;
         const glm::dvec2 a = e.v - 0.5 * e.e, b = e.v + 0.5 * e.e;
         if (!clip_segment_to_disk(a, b, aperture_.footprint_radius, s0, s1))

@@ -50,6 +50,18 @@ bool visit(RTCPointQueryFunctionArguments* args) {
 
 }  // namespace
 
+diffraction::FootprintTriangle footprint_triangle(const Mesh& mesh, const EdgeAdjacency& adjacency,
+                                                  std::size_t t) {
+    diffraction::FootprintTriangle ft;
+    for (int i = 0; i < 3; ++i) {
+        ft.v[i] = to_double(mesh.positions[mesh.triangles[t][i]]);
+        const int n = adjacency.neighbour[t][i];
+        if (n >= 0)  // kBoundary and kNonManifold are negative: boundary
+            ft.neighbour_normal[i] = to_double(mesh.area_normal(static_cast<std::size_t>(n)));
+    }
+    return ft;
+}
+
 FootprintQuery::FootprintQuery(const EmbreeScene& scene, const std::vector<Mesh>& meshes,
                                const std::vector<bool>& diffracting, float feature_angle)
     : scene_(scene), meshes_(meshes), enabled_(diffracting) {
@@ -132,17 +144,9 @@ bool FootprintQuery::gather(const glm::dvec3& p, const glm::dvec3& d, double rad
             out.hits.push_back(maybe[i]);
     }
     out.triangles.reserve(out.hits.size());
-    for (const FootprintHit& h : out.hits) {
-        const Mesh& mesh = meshes_[h.mesh];
-        diffraction::FootprintTriangle ft;
-        for (int i = 0; i < 3; ++i) {
-            ft.v[i] = to_double(mesh.positions[mesh.triangles[h.triangle][i]]);
-            const int n = adjacency_[h.mesh].neighbour[h.triangle][i];
-            if (n >= 0)  // boundary and non-manifold edges are passed as boundaries
-                ft.neighbour_normal[i] = to_double(mesh.area_normal(static_cast<std::size_t>(n)));
-        }
-        out.triangles.push_back(ft);
-    }
+    for (const FootprintHit& h : out.hits)
+        out.triangles.push_back(
+            footprint_triangle(meshes_[h.mesh], adjacency_[h.mesh], h.triangle));
     return true;
 }
 

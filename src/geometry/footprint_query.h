@@ -49,6 +49,13 @@ struct FootprintGather {
     bool has_candidate_edge = false;  ///< a silhouette candidate edge meets the footprint
 };
 
+/// Triangle t of `mesh` as the aperture builder takes it: world positions
+/// in double and, per edge, the neighbour's normal from `adjacency`;
+/// boundary and non-manifold edges get none (each face there diffracts on
+/// its own, docs/DIFFRACTION.md).
+diffraction::FootprintTriangle footprint_triangle(const Mesh& mesh, const EdgeAdjacency& adjacency,
+                                                  std::size_t t);
+
 class FootprintQuery {
   public:
     /// `diffracting[m]` enables mesh m; the scene and meshes must outlive
