@@ -30,7 +30,10 @@ set(FSDIFF_CORE_SOURCES
     src/render/light.cpp
     src/render/light_sampler.cpp
     src/render/scene.cpp
+    src/render/diffraction_vertex.cpp
     src/render/integrator.cpp
+    src/render/irradiance_plane.cpp
+    src/render/light_tracer.cpp
     src/render/renderer.cpp
     src/io/scene_schema.cpp
     src/io/gltf_loader.cpp
@@ -106,6 +109,7 @@ add_executable(fsdiff
     src/cli/parse.cpp
     src/cli/output_paths.cpp
     src/cli/pattern_command.cpp
+    src/cli/inspect_command.cpp
     src/cli/footprint_gather.cpp
     src/cli/lobe_report.cpp
     src/cli/disk_integral.cpp
@@ -135,8 +139,10 @@ if(FSDIFF_BUILD_TESTS)
       tests/unit/edge_adjacency_test.cpp
       tests/unit/footprint_query_test.cpp
       tests/unit/gltf_loader_test.cpp
+      tests/unit/diffraction_settings_test.cpp
       tests/unit/cli_test.cpp
       tests/unit/pattern_cli_test.cpp
+      tests/unit/inspect_cli_test.cpp
       src/cli/footprint_gather.cpp
       tests/unit/bad_input_test.cpp
       tests/unit/image_io_test.cpp
@@ -154,6 +160,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/render/furnace_test.cpp
       tests/render/point_light_plane_test.cpp
       tests/render/strategies_test.cpp
+      tests/render/diffraction_render_test.cpp
   )
   target_link_libraries(fsdiff_tests PRIVATE fsdiff_core Catch2::Catch2)
   target_compile_definitions(fsdiff_tests PRIVATE

@@ -17,6 +17,16 @@ float32 geometry, transforms rounded to 9 decimals):
     cornell_box.glb                      the same content as binary glTF
     point_light_room.gltf + .bin         closed room lit by a point and a
                                          spot light (KHR_lights_punctual)
+    radio_building.gltf + .bin           3.5 GHz transmitter and one closed
+                                         box building in free space, with a
+                                         horizontal radio map (irradiance plane)
+    slit.gltf + .bin                     optics, lambda = 500 nm: a 6.25 um slit
+                                         in an opaque screen, plane-wave light,
+                                         far-field irradiance line 2.5 cm behind
+    double_slit.gltf + .bin              the same with two 6.25 um slits 25 um
+                                         apart (centre to centre)
+    star_aperture.gltf + .bin            a 5-pointed star hole (radii 30/12 um)
+                                         in a 4 cm plate, far-field plane
 
 Units are metres; light units are radiometric (see docs/SCENE_FORMAT.md):
 emissive radiance = emissiveFactor * emissiveStrength in W m^-2 sr^-1,
@@ -24,7 +34,12 @@ punctual point/spot intensity in W/sr.
 
 Besides the generator this module holds a small glTF/GLB reader and
 validator (read_gltf / validate) used by --check here and by
-tools/make_bad_inputs.py.  Python 3.11 standard library only.
+tools/make_bad_inputs.py.  Every primitive whose material diffracts
+(extras.fsdiff.diffraction) must be a closed, outward-facing solid: the
+generator asserts it and the validator checks it (closed_mesh_problems:
+after welding by exact position, every edge is shared by exactly two
+triangles that traverse it in opposite directions, and the enclosed
+signed volume is positive).  Python 3.11 standard library only.
 """
 
 from __future__ import annotations
@@ -67,8 +82,25 @@ SUPPORTED_EXTENSIONS = (
     "KHR_materials_transmission",
 )
 
-# Keys of scenes[*].extras.fsdiff and their checks.
-SCENE_EXTRAS_KEYS = ("light_units", "max_depth", "resolution", "spp")
+# Keys of scenes[*].extras.fsdiff and their checks (docs/SCENE_FORMAT.md).
+SCENE_EXTRAS_KEYS = ("background", "far_field_wavelengths", "footprint_sigmas", "frequency",
+                     "irradiance_planes", "light_units", "max_depth", "max_diffractions",
+                     "max_edge_over_sigma", "max_subdivision_depth", "resolution",
+                     "sigma_wavelengths", "spp", "wavelength")
+# number keys: (lower bound, lower bound inclusive, upper bound)
+SCENE_EXTRAS_NUMBERS = {
+    "wavelength": (0.0, False, 1e6),
+    "frequency": (0.0, False, 1e20),
+    "sigma_wavelengths": (0.0, False, 1e6),
+    "footprint_sigmas": (0.0, False, 100.0),
+    "max_edge_over_sigma": (0.0, False, 100.0),
+    "far_field_wavelengths": (0.0, True, 1e9),
+}
+# integer keys other than spp/max_depth: (min, max)
+SCENE_EXTRAS_INTS = {"max_subdivision_depth": (0, 12), "max_diffractions": (0, 1024)}
+IRRADIANCE_PLANE_KEYS = ("cells", "center", "hemisphere", "name", "normal", "size", "up")
+# Keys of materials[*].extras.fsdiff (all booleans).
+MATERIAL_EXTRAS_KEYS = ("diffraction",)
 
 
 # --------------------------------------------------------------------------
@@ -316,6 +348,11 @@ class GltfBuilder:
         fmt = "<%d%s" % (len(indices), COMPONENT_FMT[component])
         view = self.add_view(struct.pack(fmt, *indices), ELEMENT_ARRAY_BUFFER)
         return self.add_accessor(view, component, len(indices), "SCALAR")
+
+    def add_solid(self, positions, indices, index_component=UNSIGNED_SHORT):
+        """A welded mesh: POSITION and indices only, no NORMAL (fsdiff shades
+        with the geometric normal; glTF viewers compute flat normals)."""
+        return {"POSITION": self.add_vec3(positions, True)}, self.add_indices(indices, index_component)
 
     def add_geometry(self, g: Geometry, index_component=UNSIGNED_SHORT, interleaved=False):
         """Returns the attributes dict and indices accessor (or None)."""
@@ -628,6 +665,356 @@ def build_room() -> GltfBuilder:
                 extras={"fsdiff": {"light_units": "radiometric", "max_depth": 6, "resolution": [640, 480], "spp": 64}})
     return b
 
+# --------------------------------------------------------------------------
+# diffraction scenes: closed, welded solids (POSITION + indices, no NORMAL)
+
+def look_at_quat(eye, target, up=(0.0, 1.0, 0.0)):
+    """Unit quaternion [x, y, z, w] turning a glTF camera (looking down its
+    -Z, +Y up) at `eye` towards `target`.  sqrt only (no libm trig)."""
+    f = normalize(sub(target, eye))
+    r = normalize(cross(f, up))
+    u = cross(r, f)
+    # rotation matrix columns: r, u, -f
+    m = [[r[0], u[0], -f[0]], [r[1], u[1], -f[1]], [r[2], u[2], -f[2]]]
+    tr = m[0][0] + m[1][1] + m[2][2]
+    if tr > 0:
+        t = math.sqrt(tr + 1.0) * 2.0
+        q = [(m[2][1] - m[1][2]) / t, (m[0][2] - m[2][0]) / t, (m[1][0] - m[0][1]) / t, 0.25 * t]
+    elif m[0][0] > m[1][1] and m[0][0] > m[2][2]:
+        t = math.sqrt(1.0 + m[0][0] - m[1][1] - m[2][2]) * 2.0
+        q = [0.25 * t, (m[0][1] + m[1][0]) / t, (m[0][2] + m[2][0]) / t, (m[2][1] - m[1][2]) / t]
+    elif m[1][1] > m[2][2]:
+        t = math.sqrt(1.0 + m[1][1] - m[0][0] - m[2][2]) * 2.0
+        q = [(m[0][1] + m[1][0]) / t, 0.25 * t, (m[1][2] + m[2][1]) / t, (m[0][2] - m[2][0]) / t]
+    else:
+        t = math.sqrt(1.0 + m[2][2] - m[0][0] - m[1][1]) * 2.0
+        q = [(m[0][2] + m[2][0]) / t, (m[1][2] + m[2][1]) / t, 0.25 * t, (m[1][0] - m[0][1]) / t]
+    n = math.sqrt(sum(v * v for v in q))
+    sign = -1.0 if q[3] < 0 else 1.0
+    return [r9(sign * v / n) for v in q]
+
+
+def welded_box(lo, hi):
+    """Axis-aligned box [lo, hi]: 8 shared vertices, 12 triangles,
+    counter-clockwise seen from outside.  Returns (positions, indices)."""
+    (x0, y0, z0), (x1, y1, z1) = lo, hi
+    pos = [(x0, y0, z0), (x1, y0, z0), (x1, y1, z0), (x0, y1, z0),
+           (x0, y0, z1), (x1, y0, z1), (x1, y1, z1), (x0, y1, z1)]
+    quads = [((0, 3, 2, 1), (0, 0, -1)), ((4, 5, 6, 7), (0, 0, 1)),
+             ((0, 4, 7, 3), (-1, 0, 0)), ((1, 2, 6, 5), (1, 0, 0)),
+             ((0, 1, 5, 4), (0, -1, 0)), ((3, 7, 6, 2), (0, 1, 0))]
+    idx = []
+    for (a, b, c, d), n in quads:
+        fn = cross(sub(pos[b], pos[a]), sub(pos[c], pos[a]))
+        assert dot(fn, n) > 0, ("welded_box winding", a, b, c, d)
+        idx += [a, b, c, a, c, d]
+    return pos, idx
+
+
+def grid_box(xs, ys, zs):
+    """Axis-aligned box [xs[0], xs[-1]] x [ys[0], ys[-1]] x [zs[0], zs[-1]]
+    whose six faces are cut into quads at the given (sorted) coordinates:
+    welded (one vertex per surface grid point), closed, counter-clockwise
+    seen from outside.  Small quads where a lobe is built keep the beam's
+    piece construction cheap.  Returns (positions, indices)."""
+    for c in (xs, ys, zs):
+        assert len(c) >= 2 and all(a < b for a, b in zip(c, c[1:])), c
+    ids: dict[tuple[int, int, int], int] = {}
+    pos: list[tuple] = []
+
+    def vid(i, j, k):
+        if (i, j, k) not in ids:
+            ids[(i, j, k)] = len(pos)
+            pos.append((xs[i], ys[j], zs[k]))
+        return ids[(i, j, k)]
+
+    idx: list[int] = []
+    axes = (xs, ys, zs)
+    for axis in range(3):
+        u_ax, v_ax = (axis + 1) % 3, (axis + 2) % 3      # (u, v, axis) right-handed
+        nu, nv = len(axes[u_ax]), len(axes[v_ax])
+        for side, w in ((1, len(axes[axis]) - 1), (-1, 0)):
+            for a in range(nu - 1):
+                for b in range(nv - 1):
+                    q = []
+                    for da, db in ((0, 0), (1, 0), (1, 1), (0, 1)):   # CCW about +axis
+                        ijk = [0, 0, 0]
+                        ijk[axis], ijk[u_ax], ijk[v_ax] = w, a + da, b + db
+                        q.append(vid(*ijk))
+                    if side < 0:
+                        q = q[::-1]
+                    idx += [q[0], q[1], q[2], q[0], q[2], q[3]]
+    return pos, idx
+
+
+def merge_solids(*solids):
+    pos, idx = [], []
+    for p, i in solids:
+        base = len(pos)
+        pos += p
+        idx += [base + k for k in i]
+    return pos, idx
+
+
+def _dir18(m: int):
+    """Unit vector at m * 18 degrees, exact to the last bit on every
+    platform: the values are algebraic (sqrt only, which IEEE rounds
+    correctly), quadrants by exact swaps."""
+    r5 = math.sqrt(5.0)
+    c18, s18 = math.sqrt(10.0 + 2.0 * r5) / 4.0, (r5 - 1.0) / 4.0
+    c36, s36 = (1.0 + r5) / 4.0, math.sqrt(10.0 - 2.0 * r5) / 4.0
+    first = [(1.0, 0.0), (c18, s18), (c36, s36), (s36, c36), (s18, c18)]
+    c, s = first[m % 5]
+    for _ in range((m // 5) % 4):
+        c, s = -s, c
+    return c, s
+
+
+def star_plate(half, inner_half, thickness, points, r_out, r_in):
+    """A square plate |x|, |y| <= half, z in [-thickness/2, thickness/2],
+    with a `points`-pointed star hole (outer radius r_out, inner r_in, one
+    tip on +y) through it: one welded, closed, outward-facing mesh.
+
+    Each face is triangulated in two rings, so that the triangles near the
+    hole are small (|x|, |y| <= inner_half) rather than slivers across
+    the whole plate:
+      - between the star and an inner square of half-size inner_half: one
+        sector per star edge, the part of the inner square between the rays
+        from the origin through the edge's two ends.  A sector is the
+        intersection of a wedge (angle pi/points < pi), the half-plane
+        beyond the edge's line and the square, so it is convex and the fan
+        from its star vertex triangulates it without overlap;
+      - between the inner and the outer square: four convex trapezoids
+        (one per side, corners joined to corners), each fanned from an
+        outer corner.
+    Neighbouring pieces share the vertices of their common boundary, so
+    there are no gaps and no T-junctions.  Returns (positions, indices)."""
+    assert points == 5, "star directions are exact multiples of 18 degrees"
+    assert r_out < inner_half < half
+    n = 2 * points
+    star = []
+    for k in range(n):
+        c, s = _dir18(5 + 2 * k)          # (90 + 36 k) degrees
+        r = r_out if k % 2 == 0 else r_in
+        star.append((r * c, r * s))
+
+    def square_corner(h, i):               # corner i at (45 + 90 i) degrees
+        return ((h, h), (-h, h), (-h, -h), (h, -h))[i % 4]
+
+    def on_inner_square(k):
+        c, s = _dir18(5 + 2 * k)
+        t = inner_half / max(abs(c), abs(s))
+        return (c * t, s * t)
+
+    # 2D vertices: the inner ring (counter-clockwise from the ray of star
+    # vertex 0, at 90 degrees), then the star, then the outer corners.
+    ring2d: list[tuple] = []
+    ring_of_sector: list[list[int]] = []   # inner-ring vertices of sector k, CCW
+    corner_id = [None] * 4                 # inner-ring index of inner corner i
+    for k in range(n):
+        a0 = (90 + 36 * k) % 360
+        verts = [len(ring2d)]
+        ring2d.append(on_inner_square(k))
+        for i in range(4):
+            ca = 45 + 90 * i
+            if a0 < ca < a0 + 36 or a0 < ca + 360 < a0 + 36:
+                corner_id[i] = len(ring2d)
+                verts.append(len(ring2d))
+                ring2d.append(square_corner(inner_half, i))
+        ring_of_sector.append(verts)
+    n_ring = len(ring2d)
+    star_id = [len(ring2d) + k for k in range(n)]
+    ring2d += star
+    outer_id = [len(ring2d) + i for i in range(4)]
+    ring2d += [square_corner(half, i) for i in range(4)]
+    m = len(ring2d)
+
+    zf, zb = -thickness / 2.0, thickness / 2.0
+    pos = [(x, y, zf) for x, y in ring2d] + [(x, y, zb) for x, y in ring2d]
+    F = lambda i: i          # front face z = zf, outward normal -z
+    B = lambda i: i + m      # back face z = zb, outward normal +z
+    idx = []
+
+    def fan(poly):           # poly counter-clockwise in xy, convex
+        nonlocal idx
+        for i in range(1, len(poly) - 1):
+            a, b, c = poly[0], poly[i], poly[i + 1]
+            idx += [B(a), B(b), B(c)]      # back: counter-clockwise seen from +z
+            idx += [F(a), F(c), F(b)]      # front: counter-clockwise seen from -z
+
+    for k in range(n):
+        k1 = (k + 1) % n
+        fan([star_id[k]] + ring_of_sector[k] + [ring_of_sector[k1][0], star_id[k1]])
+    for i in range(4):       # side from corner i to corner i + 1 (CCW)
+        c0, c1 = corner_id[i], corner_id[(i + 1) % 4]
+        inner = [(c0 + j) % n_ring for j in range((c1 - c0) % n_ring + 1)]  # CCW c0 .. c1
+        fan([outer_id[i], outer_id[(i + 1) % 4]] + inner[::-1])
+    for i in range(4):       # outer side walls
+        a, b = outer_id[i], outer_id[(i + 1) % 4]
+        idx += [F(a), F(b), B(b), F(a), B(b), B(a)]
+    for k in range(n):       # the hole's walls face its axis
+        a, b = star_id[(k + 1) % n], star_id[k]
+        idx += [F(a), F(b), B(b), F(a), B(b), B(a)]
+    for t in range(0, len(idx), 3):
+        pa, pb, pc = pos[idx[t]], pos[idx[t + 1]], pos[idx[t + 2]]
+        assert length(cross(sub(pb, pa), sub(pc, pa))) > 0, "degenerate star-plate triangle"
+    return pos, idx
+
+
+def add_solid_checked(b: GltfBuilder, name, solid, material) -> int:
+    """Asserts that `solid` is closed and outward-facing, adds it as a mesh."""
+    pos, idx = solid
+    problems = closed_mesh_problems(pos, idx)
+    assert not problems, (name, problems)
+    comp = UNSIGNED_SHORT if len(pos) < 65536 else UNSIGNED_INT
+    return b.add_mesh(name, [(*b.add_solid(pos, idx, comp), material)])
+
+
+def diffracting_material(b: GltfBuilder, name, grey) -> int:
+    return b.add_material(name, (grey, grey, grey), metallic=0.0, roughness=1.0,
+                          extras={"fsdiff": {"diffraction": True}})
+
+
+# --------------------------------------------------------------------------
+# scene 3: radio map around one building at 3.5 GHz
+#
+# Free space (no ground: a non-diffracting ground would make the building's
+# bottom edge a spurious diffracting edge).  lambda = c / 3.5 GHz = 85.7 mm,
+# sigma = 25 lambda = 2.14 m, R_f = 3 sigma = 6.4 m.
+
+RADIO = {
+    "frequency": 3.5e9,
+    "building_lo": (-10.0, 0.0, -5.0),
+    "building_hi": (10.0, 15.0, 5.0),
+    "transmitter": (0.0, 10.0, -40.0),
+    "camera_position": (30.0, 25.0, 45.0),
+    "camera_target": (0.0, 5.0, 0.0),
+    "yfov": 0.7,
+    "map": {"name": "map", "center": [0.0, 1.5, 20.0], "normal": [0.0, 1.0, 0.0],
+            "up": [0.0, 0.0, -1.0], "size": [60.0, 60.0], "cells": [96, 96]},
+}
+
+
+def build_radio_building() -> GltfBuilder:
+    R = RADIO
+    b = GltfBuilder()
+    concrete = diffracting_material(b, "concrete", 0.3)
+    building = add_solid_checked(b, "building", welded_box(R["building_lo"], R["building_hi"]),
+                                 concrete)
+    tx = b.add_light({"color": [1.0, 1.0, 1.0], "intensity": 1.0, "name": "transmitter",
+                      "type": "point"})
+    cam = b.add_camera("camera", R["yfov"], 640.0 / 480.0, 0.1)
+    nodes = [
+        b.add_node("building", mesh=building),
+        b.add_node("transmitter", light=tx, translation=R["transmitter"]),
+        b.add_node("camera", camera=cam, translation=R["camera_position"],
+                   rotation=look_at_quat(R["camera_position"], R["camera_target"])),
+    ]
+    b.add_scene("radio_building", nodes, extras={"fsdiff": {
+        "frequency": R["frequency"], "irradiance_planes": [dict(R["map"])],
+        "light_units": "radiometric", "max_depth": 3, "resolution": [640, 480], "spp": 256}})
+    return b
+
+
+# --------------------------------------------------------------------------
+# scenes 4-6: optics at lambda = 500 nm
+#
+# sigma = 25 lambda = 12.5 um, R_f = 3 sigma = 37.5 um.  Screens are thin
+# (1 um) closed solids in the plane z = 0, lit by a plane wave travelling
+# along +z; the far field is sampled on a plane 2.5 cm (50 000 lambda)
+# behind the screen, facing it.  Sensor rays find the lobe only when they
+# hit the screen within R_f of an edge, so every aperture fits in one
+# footprint.
+
+OPTICS = {
+    "wavelength": 5e-7,
+    "thickness": 1e-6,
+    "slit_width": 6.25e-6,        # sigma / 2
+    "slit_separation": 25e-6,     # double slit, centre to centre
+    "screen_box": 0.01,           # each screen box 1 cm x 1 cm (x, y)
+    "slit_refine": 2e-4,          # slit screens' faces cut at x, y = +-200 um
+    # The plate must shadow the whole 2 cm far-field plane from the plane
+    # wave (a 2 mm plate would leave all but its central 13 x 13 cells
+    # lit directly, at 0 dB): 4 cm x 4 cm, 1 cm of margin on every side.
+    "star_plate": 0.04,
+    "star_inner_square": 2e-4,    # inner triangulation ring, 200 um x 200 um
+    "star_r_out": 30e-6,
+    "star_r_in": 12e-6,
+    "plane_z": 0.025,
+    # camera on the lit side, 0.3 mm in front of the screen, looking along
+    # +z at the origin; yfov = 2 atan(1/2): the image spans 0.3 mm
+    "camera_position": (0.0, 0.0, -3e-4),
+    "camera_yfov": 0.927295218,
+}
+
+
+def optics_plane(size, cells):
+    return {"name": "far_field", "center": [0.0, 0.0, OPTICS["plane_z"]], "normal": [0.0, 0.0, -1.0],
+            "up": [0.0, 1.0, 0.0], "size": list(size), "cells": list(cells), "hemisphere": True}
+
+
+def slit_screen(gaps):
+    """Screen boxes between the gaps [(x0, x1), ...] (sorted), each outer
+    box 1 cm wide, all 1 cm tall and 1 um thick, centred on z = 0.  Each
+    box's faces are cut at x = +-refine and y = +-refine (where those fall
+    inside it), so that the triangles near the slits are at most a few
+    footprints across instead of 1 cm: the geometry is the same, and
+    building a lobe there costs about 20 times less (measured)."""
+    O = OPTICS
+    hy, hz, r = O["screen_box"] / 2.0, O["thickness"] / 2.0, O["slit_refine"]
+    edges = [gaps[0][0] - O["screen_box"]] + [x for g in gaps for x in g] + [gaps[-1][1] + O["screen_box"]]
+    boxes = []
+    for i in range(0, len(edges), 2):
+        x0, x1 = edges[i], edges[i + 1]
+        xs = [x0] + [x for x in (-r, r) if x0 < x < x1] + [x1]
+        boxes.append(grid_box(xs, [-hy, -r, r, hy], [-hz, hz]))
+    return merge_solids(*boxes)
+
+
+def build_optics(name, solid, plane, spp) -> GltfBuilder:
+    O = OPTICS
+    b = GltfBuilder()
+    screen = diffracting_material(b, "screen", 0.05)
+    mesh = add_solid_checked(b, "screen", solid, screen)
+    sun = b.add_light({"color": [1.0, 1.0, 1.0], "intensity": 1.0, "name": "plane_wave",
+                       "type": "directional"})
+    cam = b.add_camera("camera", O["camera_yfov"], 1.0, 1e-6)
+    nodes = [
+        b.add_node("screen", mesh=mesh),
+        # rotation by pi about +Y: the light's -Z (its direction of travel) -> world +Z
+        b.add_node("plane_wave", light=sun, translation=(0.0, 0.0, -1e-3),
+                   rotation=quat_axis_angle((0, 1, 0), math.pi)),
+        b.add_node("camera", camera=cam, translation=O["camera_position"],
+                   rotation=look_at_quat(O["camera_position"], (0.0, 0.0, 0.0))),
+    ]
+    b.add_scene(name, nodes, extras={"fsdiff": {
+        "irradiance_planes": [plane], "light_units": "radiometric", "max_depth": 2,
+        "resolution": [256, 256], "spp": spp, "wavelength": O["wavelength"]}})
+    return b
+
+
+def build_slit() -> GltfBuilder:
+    h = OPTICS["slit_width"] / 2.0
+    return build_optics("slit", slit_screen([(-h, h)]), optics_plane((0.01, 0.0005), (200, 1)),
+                        SPP_SLIT)
+
+
+def build_double_slit() -> GltfBuilder:
+    h, c = OPTICS["slit_width"] / 2.0, OPTICS["slit_separation"] / 2.0
+    return build_optics("double_slit", slit_screen([(-c - h, -c + h), (c - h, c + h)]),
+                        optics_plane((0.01, 0.0005), (200, 1)), SPP_SLIT)
+
+
+def build_star_aperture() -> GltfBuilder:
+    O = OPTICS
+    solid = star_plate(O["star_plate"] / 2.0, O["star_inner_square"] / 2.0, O["thickness"], 5,
+                       O["star_r_out"], O["star_r_in"])
+    return build_optics("star_aperture", solid, optics_plane((0.02, 0.02), (128, 128)), SPP_STAR)
+
+
+SPP_SLIT = 65536
+SPP_STAR = 4096
+
 
 def generate(out: Path) -> list[Path]:
     """Write every scene file into `out`; returns the paths written."""
@@ -651,6 +1038,12 @@ def generate(out: Path) -> list[Path]:
     doc, binary = room.build("point_light_room.bin")
     put("point_light_room.gltf", gltf_text(doc))
     put("point_light_room.bin", binary)
+
+    for name, build in (("radio_building", build_radio_building), ("slit", build_slit),
+                        ("double_slit", build_double_slit), ("star_aperture", build_star_aperture)):
+        doc, binary = build().build(name + ".bin")
+        put(name + ".gltf", gltf_text(doc))
+        put(name + ".bin", binary)
     return written
 
 
@@ -662,7 +1055,7 @@ class Report:
         self.problems: list[str] = []    # "category: message"
         self.warnings: list[str] = []
         self.stats: dict[str, int] = {"triangles": 0, "degenerate": 0, "mesh_nodes": 0,
-                                      "non_indexed_primitives": 0}
+                                      "non_indexed_primitives": 0, "closed_primitives": 0}
 
     def bad(self, category, msg):
         self.problems.append("%s: %s" % (category, msg))
@@ -878,6 +1271,118 @@ def _check_scene_extras(extras, rep: Report, where: str):
             if not (isinstance(v, list) and len(v) == 2 and
                     all(isinstance(x, int) and not isinstance(x, bool) and x >= 1 for x in v)):
                 rep.bad("extras", "%s.extras.fsdiff.resolution must be [width, height] >= 1" % where)
+        elif k == "background":
+            if not (isinstance(v, list) and len(v) == 3 and all(_is_number(x) and x >= 0 for x in v)):
+                rep.bad("extras", "%s.extras.fsdiff.background must be 3 numbers >= 0" % where)
+        elif k in SCENE_EXTRAS_NUMBERS:
+            lo, lo_incl, hi = SCENE_EXTRAS_NUMBERS[k]
+            if not (_is_number(v) and (v >= lo if lo_incl else v > lo) and v <= hi):
+                rep.bad("extras", "%s.extras.fsdiff.%s must be a number in %s%g, %g], got %r"
+                        % (where, k, "[" if lo_incl else "(", lo, hi, v))
+        elif k in SCENE_EXTRAS_INTS:
+            lo, hi = SCENE_EXTRAS_INTS[k]
+            if not (isinstance(v, int) and not isinstance(v, bool) and lo <= v <= hi):
+                rep.bad("extras", "%s.extras.fsdiff.%s must be an integer in [%d, %d], got %r"
+                        % (where, k, lo, hi, v))
+        elif k == "irradiance_planes":
+            _check_irradiance_planes(v, rep, "%s.extras.fsdiff.irradiance_planes" % where)
+    if "wavelength" in fs and "frequency" in fs:
+        rep.bad("extras", "%s.extras.fsdiff: give wavelength or frequency, not both" % where)
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _is_vec(v, n) -> bool:
+    return isinstance(v, list) and len(v) == n and all(_is_number(x) for x in v)
+
+
+def _check_irradiance_planes(planes, rep: Report, where: str):
+    if not isinstance(planes, list):
+        rep.bad("extras", "%s must be an array of objects" % where)
+        return
+    names = set()
+    for i, pl in enumerate(planes):
+        at = "%s[%d]" % (where, i)
+        if not isinstance(pl, dict):
+            rep.bad("extras", "%s is not an object" % at)
+            continue
+        for k in sorted(pl):
+            if k not in IRRADIANCE_PLANE_KEYS:
+                rep.bad("extras", "%s: unknown key %r" % (at, k))
+        for k in IRRADIANCE_PLANE_KEYS:
+            if k != "hemisphere" and k not in pl:
+                rep.bad("extras", "%s.%s missing" % (at, k))
+        name = pl.get("name")
+        if "name" in pl:
+            if not isinstance(name, str) or not name:
+                rep.bad("extras", "%s.name must be a non-empty string" % at)
+            elif name in names:
+                rep.bad("extras", "%s.name: a second irradiance plane named %r" % (at, name))
+            else:
+                names.add(name)
+        for k in ("center", "normal", "up"):
+            if k in pl and not _is_vec(pl[k], 3):
+                rep.bad("extras", "%s.%s must be 3 numbers" % (at, k))
+        if _is_vec(pl.get("normal"), 3) and _is_vec(pl.get("up"), 3):
+            n, u = pl["normal"], pl["up"]
+            if not length(n) > 0:
+                rep.bad("extras", "%s.normal must not be zero" % at)
+            elif not length(cross(n, u)) > 1e-6 * length(n) * length(u):
+                rep.bad("extras", "%s.up must not be parallel to normal" % at)
+        if "size" in pl and not (_is_vec(pl["size"], 2) and all(x > 0 for x in pl["size"])):
+            rep.bad("extras", "%s.size must be 2 numbers > 0" % at)
+        if "cells" in pl:
+            c = pl["cells"]
+            if not (isinstance(c, list) and len(c) == 2 and
+                    all(isinstance(x, int) and not isinstance(x, bool) and 1 <= x <= 32768 for x in c)):
+                rep.bad("extras", "%s.cells must be 2 integers in [1, 32768]" % at)
+        if "hemisphere" in pl and not isinstance(pl["hemisphere"], bool):
+            rep.bad("extras", "%s.hemisphere must be a boolean" % at)
+
+
+def closed_mesh_problems(positions, indices) -> list[str]:
+    """Problems that keep a triangle mesh from being a closed, consistently
+    wound, outward-facing solid.  Vertices are welded by exact (float32)
+    position, +0 and -0 alike; then every undirected edge must be used by
+    exactly two triangles, once in each direction, no triangle may repeat a
+    welded vertex, and the signed volume (divergence theorem) must be > 0."""
+    key = [tuple(f32(c) + 0.0 for c in p) for p in positions]
+    weld: dict[tuple, int] = {}
+    wid = [weld.setdefault(k, len(weld)) for k in key]
+    problems = []
+    directed: dict[tuple[int, int], int] = {}
+    volume = 0.0
+    for t in range(0, len(indices), 3):
+        a, b, c = (wid[indices[t]], wid[indices[t + 1]], wid[indices[t + 2]])
+        if len({a, b, c}) < 3:
+            problems.append("triangle %d repeats a welded vertex" % (t // 3))
+            continue
+        for u, v in ((a, b), (b, c), (c, a)):
+            directed[(u, v)] = directed.get((u, v), 0) + 1
+        pa, pb, pc = key[indices[t]], key[indices[t + 1]], key[indices[t + 2]]
+        volume += dot(pa, cross(pb, pc)) / 6.0
+    bad_edges = []
+    for (u, v), n in sorted(directed.items()):
+        back = directed.get((v, u), 0)
+        if n != 1 or back != 1:
+            bad_edges.append((u, v, n, back))
+    if bad_edges:
+        u, v, n, back = bad_edges[0]
+        problems.append("%d directed edges not matched by exactly one opposite edge, e.g. "
+                        "%r -> %r used %d times, %d times backwards"
+                        % (len(bad_edges), list(_first_key(weld, u)), list(_first_key(weld, v)), n, back))
+    if not volume > 0:
+        problems.append("signed volume %g is not positive (faces wound inwards?)" % volume)
+    return problems
+
+
+def _first_key(weld: dict, wanted: int):
+    for k, i in weld.items():
+        if i == wanted:
+            return k
+    return None
 
 
 def validate(doc, buffers, rep: Report) -> Report:
@@ -911,8 +1416,12 @@ def validate(doc, buffers, rep: Report) -> Report:
             fs = ex["fsdiff"]
             keys = sorted(fs) if isinstance(fs, dict) else ["<not an object>"]
             for k in keys:
-                rep.bad("extras", "materials[%d] (%s).extras.fsdiff: unknown key %r"
-                        % (mi, mat.get("name", ""), k))
+                if k not in MATERIAL_EXTRAS_KEYS:
+                    rep.bad("extras", "materials[%d] (%s).extras.fsdiff: unknown key %r"
+                            % (mi, mat.get("name", ""), k))
+                elif not isinstance(fs[k], bool):
+                    rep.bad("extras", "materials[%d] (%s).extras.fsdiff.%s must be a boolean"
+                            % (mi, mat.get("name", ""), k))
         ext = mat.get("extensions", {})
         t = ext.get("KHR_materials_transmission", {}).get("transmissionFactor")
         if t is not None and not 0 <= t <= 1:
@@ -1011,6 +1520,10 @@ def validate(doc, buffers, rep: Report) -> Report:
             if oob:
                 rep.bad("index", "%s: index %d >= vertex count %d" % (where, oob[0], len(pos)))
                 continue
+            if _diffracts(doc, prim):
+                rep.stats["closed_primitives"] += 1
+                for e in closed_mesh_problems(pos, idx):
+                    rep.bad("closed", "%s (diffracting): %s" % (where, e))
             for t in range(0, len(idx), 3):
                 a, b_, c = (pos[idx[t]], pos[idx[t + 1]], pos[idx[t + 2]])
                 if not all(math.isfinite(v) for p in (a, b_, c) for v in p):
@@ -1030,6 +1543,14 @@ def validate(doc, buffers, rep: Report) -> Report:
                                     % (where, t // 3))
                             break
     return rep
+
+
+def _diffracts(doc, prim) -> bool:
+    mi = prim.get("material")
+    if mi is None:
+        return False
+    fs = doc["materials"][mi].get("extras", {}).get("fsdiff", {})
+    return isinstance(fs, dict) and fs.get("diffraction") is True
 
 
 def check_file(path: Path) -> Report:
@@ -1122,9 +1643,9 @@ def run_check(ref: Path) -> int:
             rep = check_file(p)
             failures += ["%s: %s" % (name, e) for e in rep.problems]
             failures += ["%s: warning: %s" % (name, w) for w in rep.warnings]
-            print("%-24s ok=%s triangles=%d mesh_nodes=%d non_indexed=%d"
+            print("%-24s ok=%s triangles=%d mesh_nodes=%d non_indexed=%d closed=%d"
                   % (name, not rep.problems, rep.stats["triangles"], rep.stats["mesh_nodes"],
-                     rep.stats["non_indexed_primitives"]))
+                     rep.stats["non_indexed_primitives"], rep.stats["closed_primitives"]))
     if (ref / "cornell_box.glb").is_file() and (ref / "cornell_box.gltf").is_file():
         failures += glb_matches_gltf(ref / "cornell_box.glb", ref / "cornell_box.gltf")
     room = ref / "point_light_room.gltf"
@@ -1149,7 +1670,8 @@ def main(argv=None) -> int:
     if args.check:
         return run_check(args.out)
     if args.summary:
-        for name in ("cornell_box.gltf", "point_light_room.gltf"):
+        for name in ("cornell_box.gltf", "point_light_room.gltf", "radio_building.gltf",
+                     "slit.gltf", "double_slit.gltf", "star_aperture.gltf"):
             print(name)
             for line in placements(args.out / name):
                 print("  " + line)

@@ -34,6 +34,26 @@ struct RenderSettings {
     std::string camera;              ///< camera or camera-node name; empty: the first camera
     int russian_roulette_depth = 3;  ///< paths shorter than this are never terminated early
     Strategy strategy = Strategy::Mis;
+    /// Replaces the scene's diffraction parameters field by field.
+    DiffractionParameters diffraction;
+    /// Render as if no material had diffraction enabled.
+    bool no_diffraction = false;
+    /// Render this irradiance plane (by name) instead of a camera: the image
+    /// then has one channel "E", W m^-2, and its size is the plane's cells.
+    std::string irradiance_plane;
+};
+
+/// What the diffraction code did during a render (`--stats`); times are
+/// summed over threads, in seconds.
+struct DiffractionStats {
+    std::uint64_t footprint_queries = 0;  ///< hits on diffracting geometry that asked
+    std::uint64_t footprint_skips = 0;    ///< ... and found no candidate edge
+    std::uint64_t lobes = 0;              ///< non-empty lobes built
+    std::uint64_t lobe_edges = 0;         ///< edge pieces summed over lobes
+    double quality_sum = 0;               ///< sum of Q over lobes
+    std::uint64_t diffracted = 0;         ///< paths continued through a lobe
+    std::uint64_t no_exit_point = 0;      ///< lobe chosen but no exit point found
+    double query_seconds = 0, build_seconds = 0, eval_seconds = 0;
 };
 
 /// Numbers a render reports (`--stats`). Times in seconds.
@@ -49,6 +69,9 @@ struct RenderStats {
     std::uint64_t invalid_samples = 0;  ///< NaN/Inf path contributions dropped
     int threads = 0;
     int width = 0, height = 0, spp = 0, max_depth = 0;
+    bool diffraction = false;  ///< the render simulated diffraction
+    double wavelength_m = 0;   ///< its wavelength (0 if none)
+    DiffractionStats diffraction_stats;
     std::uint64_t rays() const { return camera_rays + bounce_rays + shadow_rays; }
 };
 

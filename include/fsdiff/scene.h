@@ -5,6 +5,7 @@
 // docs/SCENE_FORMAT.md (radiometric: W, W/sr, W m^-2, W m^-2 sr^-1).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <optional>
@@ -17,12 +18,62 @@ namespace detail {
 struct SceneData;
 }
 
+/// Free-space diffraction parameters (ALGORITHM.md section 8). Every field
+/// is optional: a scene file sets some, RenderSettings may override them,
+/// and what is left unset takes the default below.
+struct DiffractionParameters {
+    /// Wavelength, m. The scene gives `wavelength` (m) or `frequency` (Hz,
+    /// lambda = c / f with c = 299 792 458 m/s).
+    std::optional<double> wavelength_m;
+    std::optional<double> sigma_wavelengths;      ///< beam sigma / lambda
+    std::optional<double> footprint_sigmas;       ///< R_f / sigma
+    std::optional<double> max_edge_over_sigma;    ///< PLA subdivision threshold
+    std::optional<int> max_subdivision_depth;     ///< PLA splits
+    std::optional<double> far_field_wavelengths;  ///< minimum arriving segment, in lambda
+    std::optional<int> max_diffractions;          ///< per path
+
+    static constexpr double kDefaultWavelength = 550e-9;  ///< m, when neither file nor flag says
+    static constexpr double kDefaultSigmaWavelengths = 25;
+    static constexpr double kDefaultFootprintSigmas = 3;
+    static constexpr double kDefaultMaxEdgeOverSigma = 1;
+    static constexpr int kDefaultMaxSubdivisionDepth = 5;
+    static constexpr double kDefaultFarFieldWavelengths = 20;
+    static constexpr int kDefaultMaxDiffractions = 4;
+    static constexpr double kSpeedOfLight = 299792458.0;  ///< m/s
+
+    /// Fields set in `over` replace those of this object.
+    DiffractionParameters overridden_by(const DiffractionParameters& over) const;
+};
+
+/// An irradiance plane ("radio map"): a rectangle of cells, each recording
+/// the power arriving at it (docs/SCENE_FORMAT.md, "Irradiance planes").
+/// Frame: the image's x axis is right = normalize(up x normal), its y axis
+/// points down (-up, row 0 on the +up edge); the front side is +normal.
+struct IrradiancePlaneDesc {
+    std::string name;
+    std::array<double, 3> center{0, 0, 0};  ///< world, m
+    std::array<double, 3> normal{0, 0, 1};  ///< unit, world
+    std::array<double, 3> up{0, 1, 0};      ///< unit, world, not parallel to normal
+    std::array<double, 2> size{1, 1};       ///< extent along right and up, m
+    std::array<int, 2> cells{64, 64};       ///< columns, rows
+    /// false: scalar irradiance, int over the whole sphere of L dw (what an
+    /// isotropic antenna receives); true: planar irradiance, int over the
+    /// front hemisphere of L cos(theta) dw. Both W m^-2.
+    bool hemisphere = false;
+    /// Estimate by tracing rays from the lights onto the plane (light
+    /// tracing, render/light_tracer.h) instead of paths from the cells:
+    /// the way to see diffraction of point, spot and directional lights
+    /// through narrow apertures and into deep shadow.
+    bool light_tracing = false;
+};
+
 /// Render settings that a scene file may carry (scene extras.fsdiff);
 /// command-line flags override them.
 struct SceneRenderDefaults {
     std::optional<int> spp;
     std::optional<int> max_depth;
     std::optional<int> width, height;
+    DiffractionParameters diffraction;
 };
 
 /// What a loaded scene holds, for reports and `fsdiff inspect`.
@@ -32,7 +83,11 @@ struct SceneSummary {
     std::size_t degenerate_skipped = 0;  ///< zero-area triangles dropped at load
     std::size_t point_lights = 0, spot_lights = 0, directional_lights = 0;
     std::size_t emissive_triangles = 0;
-    std::vector<std::string> cameras;   ///< camera names in file order
+    std::vector<std::string> cameras;            ///< camera names in file order
+    std::vector<std::string> irradiance_planes;  ///< sensor names in file order
+    std::size_t diffracting_materials = 0;       ///< materials with extras.fsdiff.diffraction
+    std::size_t diffracting_meshes = 0;
+    std::size_t diffracting_triangles = 0;
     double build_seconds = 0;           ///< time to build the BVH and the light set
     std::vector<std::string> warnings;  ///< one line each, already printed by nobody
 };

@@ -1,5 +1,7 @@
 #include "cli/colormap.h"
 
+#include "cli/parse.h"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -111,11 +113,19 @@ DbRange default_db_range(const Image& values) {
     return {hi - 60.0, hi};
 }
 
+DbRange parse_db_range(const std::string& option, const std::string& text) {
+    const std::vector<double> v = parse_list(option, text, 2, "LO,HI in dB with LO < HI");
+    if (!(v[0] < v[1]))
+        usage_error(option, "LO,HI in dB with LO < HI", text);
+    return DbRange{v[0], v[1]};
+}
+
 Image db_preview(const Image& values, double extent, const DbRange& range) {
-    const int n = values.width;
-    const int block = std::max(1, (256 + n - 1) / n);
-    const int plot = n * block;
-    const int scale = plot >= 512 ? 2 : 1;  // font and bar size
+    const int nx = values.width, ny = values.height;
+    const int block = std::max(1, (256 + std::max(nx, ny) - 1) / std::max(nx, ny));
+    const int plot_w = nx * block;
+    const int plot = ny * block;                              // height: the bar's length
+    const int scale = std::max(plot, plot_w) >= 512 ? 2 : 1;  // font and bar size
     const int margin = 8 * scale, bar_width = 16 * scale, tick = 4 * scale;
 
     const double step = tick_step(range.hi - range.lo);
@@ -128,7 +138,7 @@ Image db_preview(const Image& values, double extent, const DbRange& range) {
     for (const double db : ticks)
         longest = std::max(longest, label(db, decimals).size());
 
-    const int bar_x = margin + plot + margin;
+    const int bar_x = margin + plot_w + margin;
     const int text_x = bar_x + bar_width + tick + 2 * scale;
     Image img;
     img.width = text_x + static_cast<int>(longest) * 6 * scale + margin;
@@ -139,11 +149,11 @@ Image db_preview(const Image& values, double extent, const DbRange& range) {
     const auto colour_of = [&](double db) {
         return cubehelix((db - range.lo) / (range.hi - range.lo));
     };
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-            const double step_xi = 2.0 * extent / n;
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            const double step_xi = 2.0 * extent / nx;
             const double xi_x = -extent + (i + 0.5) * step_xi, xi_y = extent - (j + 0.5) * step_xi;
-            const bool evanescent = xi_x * xi_x + xi_y * xi_y >= 1.0;
+            const bool evanescent = extent > 0.0 && xi_x * xi_x + xi_y * xi_y >= 1.0;
             const glm::dvec3 colour = colour_of(to_db(values.at(i, j, 0)));
             for (int y = 0; y < block; ++y)
                 for (int x = 0; x < block; ++x) {

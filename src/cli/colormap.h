@@ -2,6 +2,8 @@
 // colour map whose brightness rises monotonically, with a labelled colour bar.
 #pragma once
 
+#include <string>
+
 #include "core/math.h"
 #include "fsdiff/image.h"
 
@@ -11,6 +13,9 @@ namespace fsdiff::cli {
 struct DbRange {
     double lo = -60, hi = 0;
 };
+
+/// "LO,HI" with LO < HI; throws fsdiff::Error (Usage) naming `option`.
+DbRange parse_db_range(const std::string& option, const std::string& text);
 
 /// Cubehelix (D. A. Green 2011, Bull. Astr. Soc. India 39, 289) with start
 /// 0.5, rotations -1.5, hue 1, gamma 1 (matplotlib's defaults): display
@@ -22,12 +27,14 @@ glm::dvec3 cubehelix(double x);
 /// [-60, 0] when every value is zero (there is no peak to refer to).
 DbRange default_db_range(const Image& values);
 
-/// The preview of a one-channel image of values >= 0 over xi in
-/// [-extent, extent]^2 (pixel centres as in lobe_report.h): 10 log10(value)
+/// The preview of a one-channel image of values >= 0: 10 log10(value)
 /// mapped from [lo, hi] onto the colour map (at or below lo: black; above
-/// hi: white), pixels whose centre has |xi| >= 1 a grey checkerboard (not
-/// propagating). Each pixel becomes an s x s block, s = ceil(256 / N), so
-/// small grids stay readable; a colour bar on the right is labelled in dB
+/// hi: white). With extent > 0 the image is a square lobe plot over xi in
+/// [-extent, extent]^2 (pixel centres as in lobe_report.h) and pixels whose
+/// centre has |xi| >= 1 are a grey checkerboard (not propagating); with
+/// extent = 0 it is any map (an irradiance plane). Each pixel becomes an
+/// s x s block, s = ceil(256 / max(width, height)), so small grids stay
+/// readable; a colour bar on the right is labelled in dB
 /// every 1, 2 or 5 x 10^n dB. Linear-light RGB, for write_png_file (which
 /// sRGB-encodes).
 Image db_preview(const Image& values, double extent, const DbRange& range);

@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdio>
 
+#include "cli/inspect_command.h"
 #include "cli/pattern_command.h"
 #include "cli/render_command.h"
 #include "fsdiff/error.h"
@@ -32,6 +33,8 @@ int main(int argc, char** argv) {
     CLI::App* render = fsdiff::cli::add_render_command(app, render_options);
     fsdiff::cli::PatternOptions pattern_options;
     CLI::App* pattern = fsdiff::cli::add_pattern_command(app, pattern_options);
+    fsdiff::cli::InspectOptions inspect_options;
+    CLI::App* inspect = fsdiff::cli::add_inspect_command(app, inspect_options);
 
     try {
         app.parse(argc, argv);
@@ -52,6 +55,8 @@ int main(int argc, char** argv) {
             return fsdiff::cli::run_render(render_options, g_cancel);
         if (pattern->parsed())
             return fsdiff::cli::run_pattern(pattern_options, g_cancel);
+        if (inspect->parsed())
+            return fsdiff::cli::run_inspect(inspect_options);
         return 2;
     } catch (const fsdiff::Cancelled&) {
         std::fprintf(stderr, "\nfsdiff: interrupted; no output was written\n");

@@ -29,54 +29,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kSpeedOfLight = 299792458.0;     // m/s, exact
 constexpr std::uint64_t kMaxSamples = 100000000;  // 1e8 rows is ~6 GB of CSV
 constexpr int kMaxRes = 8192;
-
-[[noreturn]] void usage_error(const std::string& option, const std::string& expected,
-                              const std::string& got) {
-    throw Error(Error::Kind::Usage, option + ": expected " + expected + ", got '" + got + "'");
-}
-
-// A finite decimal number taking the whole text (no leading space, no
-// trailing characters; "nan" and "inf" are refused as not finite).
-bool parse_finite(const std::string& text, double& out) {
-    if (text.empty() || std::isspace(static_cast<unsigned char>(text[0])))
-        return false;
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(text.c_str(), &end);
-    if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v))
-        return false;
-    out = v;
-    return true;
-}
-
-double parse_positive(const std::string& option, const std::string& text, const char* unit) {
-    double v = 0;
-    if (!parse_finite(text, v) || !(v > 0.0))
-        usage_error(option, std::string("a finite number > 0 (") + unit + ")", text);
-    return v;
-}
-
-std::vector<double> parse_list(const std::string& option, const std::string& text,
-                               std::size_t count, const std::string& expected) {
-    std::vector<double> values;
-    std::size_t start = 0;
-    while (true) {
-        const std::size_t comma = text.find(',', start);
-        double v = 0;
-        if (!parse_finite(text.substr(start, comma - start), v))
-            usage_error(option, expected, text);
-        values.push_back(v);
-        if (comma == std::string::npos)
-            break;
-        start = comma + 1;
-    }
-    if (values.size() != count)
-        usage_error(option, expected, text);
-    return values;
-}
 
 glm::dvec3 parse_vec3(const std::string& option, const std::string& text) {
     const std::vector<double> v = parse_list(option, text, 3, "three finite numbers X,Y,Z");
@@ -132,13 +86,15 @@ Request parse_request(const PatternOptions& o) {
                     std::string("--wavelength, --frequency: give exactly one of them (got ") +
                         (o.wavelength ? "both" : "neither") + ")");
     if (o.wavelength) {
-        r.wavelength = parse_positive("--wavelength", *o.wavelength, "m");
+        r.wavelength = parse_positive_number("--wavelength", *o.wavelength, "m");
     } else {
-        r.wavelength = kSpeedOfLight / parse_positive("--frequency", *o.frequency, "Hz");
+        r.wavelength = DiffractionParameters::kSpeedOfLight /
+                       parse_positive_number("--frequency", *o.frequency, "Hz");
         if (!std::isfinite(r.wavelength))
             usage_error("--frequency", "a frequency whose wavelength c/f is finite", *o.frequency);
     }
-    const double s = parse_positive("--sigma-wavelengths", o.sigma_wavelengths, "wavelengths");
+    const double s =
+        parse_positive_number("--sigma-wavelengths", o.sigma_wavelengths, "wavelengths");
     r.sigma = s * r.wavelength;
     // sigma, the footprint radius (3 sigma) and k = 2 pi / lambda must all be
     // representable for the aperture's arithmetic.
@@ -167,11 +123,7 @@ Request parse_request(const PatternOptions& o) {
         throw Error(Error::Kind::Usage,
                     "--samples-csv: needs --samples N with N > 0 (no samples to write)");
     if (o.db_range) {
-        const std::vector<double> v =
-            parse_list("--db-range", *o.db_range, 2, "LO,HI in dB with LO < HI");
-        if (!(v[0] < v[1]))
-            usage_error("--db-range", "LO,HI in dB with LO < HI", *o.db_range);
-        r.db_range = DbRange{v[0], v[1]};
+        r.db_range = parse_db_range("--db-range", *o.db_range);
     }
 
     require_extension("--output", o.output, ".exr");

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cli/colormap.h"
 #include "cli/output_paths.h"
 #include "cli/parse.h"
 #include "cli/progress.h"
@@ -39,7 +40,23 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
                     "Image size WIDTHxHEIGHT (default: scene, else 640 wide)");
     cmd->add_option("--camera", o.camera,
                     "Camera (or camera node) name (default: the first camera)");
-    cmd->add_option("--preview", o.preview, "Also write an sRGB PNG preview");
+    cmd->add_option("--irradiance-plane", o.irradiance_plane,
+                    "Render this irradiance plane (radio map) of the scene instead of a camera: "
+                    "the EXR holds E in W m^-2, the preview is in dB");
+    cmd->add_option(
+        "--preview", o.preview,
+        "Also write a PNG preview (sRGB; for an irradiance plane, dB with a colour bar)");
+    cmd->add_option("--db-range", o.db_range,
+                    "Irradiance-plane preview range LO,HI in dB re 1 W m^-2 "
+                    "(default: the peak and 60 dB below)");
+    cmd->add_option("--wavelength", o.wavelength,
+                    "Diffraction wavelength in m (overrides the scene)");
+    cmd->add_option("--frequency", o.frequency,
+                    "Diffraction frequency in Hz, wavelength = c / f (overrides the scene)");
+    cmd->add_option("--sigma-wavelengths", o.sigma_wavelengths,
+                    "Beam width sigma in wavelengths (default: scene, else 25)");
+    cmd->add_flag("--no-diffraction", o.no_diffraction,
+                  "Render as if no material had diffraction enabled");
     cmd->add_option("--exposure", o.exposure, "Preview exposure in stops (default 0)");
     cmd->add_option("--stats", o.stats, "Write timings and ray counts as JSON");
     cmd->add_flag("--progress", o.progress,
@@ -68,6 +85,22 @@ std::string stats_json(const RenderStats& s, const RenderOptions& o) {
                  {"shadow", s.shadow_rays},
                  {"total", s.rays()}};
     j["samples"] = s.samples;
+    j["diffraction"] = s.diffraction;
+    if (s.diffraction) {
+        const DiffractionStats& d = s.diffraction_stats;
+        const double lobes = d.lobes > 0 ? static_cast<double>(d.lobes) : 1.0;
+        j["wavelength_m"] = s.wavelength_m;
+        j["lobes"] = {{"footprint_queries", d.footprint_queries},
+                      {"footprint_skips", d.footprint_skips},
+                      {"built", d.lobes},
+                      {"mean_edges", static_cast<double>(d.lobe_edges) / lobes},
+                      {"mean_quality", d.quality_sum / lobes},
+                      {"diffracted_paths", d.diffracted},
+                      {"no_exit_point", d.no_exit_point}};
+        j["lobe_seconds"] = {{"footprint_query", d.query_seconds},
+                             {"construction", d.build_seconds},
+                             {"eval_and_sample", d.eval_seconds}};
+    }
     j["invalid_samples"] = s.invalid_samples;
     const double t = s.render_seconds > 0 ? s.render_seconds : 1e-9;
     j["samples_per_second"] = static_cast<double>(s.samples) / t;
@@ -85,6 +118,29 @@ int run_render(const RenderOptions& o, const std::atomic<bool>& cancel) {
     if (!o.stats.empty())
         require_extension("--stats", o.stats, ".json");
     RenderSettings settings;
+    if (o.wavelength && o.frequency)
+        throw Error(Error::Kind::Usage, "--wavelength and --frequency: give one of them");
+    if (o.wavelength)
+        settings.diffraction.wavelength_m =
+            parse_positive_number("--wavelength", *o.wavelength, "m");
+    if (o.frequency)
+        settings.diffraction.wavelength_m =
+            DiffractionParameters::kSpeedOfLight /
+            parse_positive_number("--frequency", *o.frequency, "Hz");
+    if (o.sigma_wavelengths)
+        settings.diffraction.sigma_wavelengths =
+            parse_positive_number("--sigma-wavelengths", *o.sigma_wavelengths, "wavelengths");
+    settings.no_diffraction = o.no_diffraction;
+    settings.irradiance_plane = o.irradiance_plane;
+    std::optional<DbRange> db_range;
+    if (o.db_range) {
+        if (o.irradiance_plane.empty())
+            throw Error(Error::Kind::Usage,
+                        "--db-range: only for the preview of an --irradiance-plane");
+        db_range = parse_db_range("--db-range", *o.db_range);
+    }
+    if (!o.irradiance_plane.empty() && !o.camera.empty())
+        throw Error(Error::Kind::Usage, "--camera and --irradiance-plane: give one of them");
     settings.spp = o.spp;
     settings.max_depth = o.max_depth;
     settings.threads = o.threads;
@@ -134,10 +190,19 @@ int run_render(const RenderOptions& o, const std::atomic<bool>& cancel) {
     image.metadata.emplace_back("fsdiff:scene", o.scene);
     StagedOutputs staged;
     staged.add(o.output, [&](const std::string& tmp) { write_exr_file(image, o.output, tmp); });
-    if (!o.preview.empty())
-        staged.add(o.preview, [&](const std::string& tmp) {
-            write_png_file(image, o.exposure, o.preview, tmp);
-        });
+    if (!o.preview.empty()) {
+        if (o.irradiance_plane.empty()) {
+            staged.add(o.preview, [&](const std::string& tmp) {
+                write_png_file(image, o.exposure, o.preview, tmp);
+            });
+        } else {
+            const Image preview =
+                db_preview(image, 0.0, db_range ? *db_range : default_db_range(image));
+            staged.add(o.preview, [&, preview](const std::string& tmp) {
+                write_png_file(preview, 0.0f, o.preview, tmp);
+            });
+        }
+    }
     stats.write_seconds = std::chrono::duration<double>(clock::now() - t0).count();
     if (!o.stats.empty()) {
         const std::string text = stats_json(stats, o);

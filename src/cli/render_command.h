@@ -19,6 +19,13 @@ struct RenderOptions {
     std::string preview, stats;
     float exposure = 0.0f;
     bool quiet = false, progress = false;
+    // Diffraction (docs/SCENE_FORMAT.md): override the scene's settings.
+    std::optional<std::string> wavelength, frequency, sigma_wavelengths;
+    bool no_diffraction = false;
+    // Irradiance planes: render this one instead of a camera; --preview
+    // then shows 10 log10(E / (1 W m^-2)) over --db-range.
+    std::string irradiance_plane;
+    std::optional<std::string> db_range;
 };
 
 /// Registers the subcommand and its options on `app`.

@@ -17,6 +17,7 @@ constexpr double kTwoPi = 6.283185307179586476925286766559;
 struct Piece {
     std::array<glm::dvec3, 3> v;
     std::array<bool, 3> silhouette;
+    std::array<bool, 3> crease;  // of those, the ones between two front faces
     std::array<double, 3> mask_length;
     glm::dvec2 slope{0.0};
 };
@@ -81,20 +82,24 @@ struct Builder {
         // Outer halves keep their edge's flags; edges inside the parent are interior.
         add({{p.v[0], m01, m20},
              {p.silhouette[0], false, p.silhouette[2]},
+             {p.crease[0], false, p.crease[2]},
              {p.mask_length[0], 0, p.mask_length[2]},
              p.slope},
             depth_left);
         add({{m01, p.v[1], m12},
              {p.silhouette[0], p.silhouette[1], false},
+             {p.crease[0], p.crease[1], false},
              {p.mask_length[0], p.mask_length[1], 0},
              p.slope},
             depth_left);
         add({{m20, m12, p.v[2]},
              {false, p.silhouette[1], p.silhouette[2]},
+             {false, p.crease[1], p.crease[2]},
              {0, p.mask_length[1], p.mask_length[2]},
              p.slope},
             depth_left);
-        add({{m01, m12, m20}, {false, false, false}, {0, 0, 0}, p.slope}, depth_left);
+        add({{m01, m12, m20}, {false, false, false}, {false, false, false}, {0, 0, 0}, p.slope},
+            depth_left);
     }
 
     void emit(const Piece& piece, const std::array<glm::dvec2, 3>& u) {
@@ -125,6 +130,7 @@ struct Builder {
             e.mask_length = std::max(piece.mask_length[i], glm::length(e.e));
             e.z = 0.5 * (depth(piece.v[from]) + depth(piece.v[to]));
             e.g = piece.slope;
+            e.crease = piece.crease[i];
             out.edges.push_back(e);
         }
     }
@@ -268,9 +274,9 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
             // (same test). A crease between front faces of different slope
             // carries a wave from each face (edge_wave.h).
             const bool front_neighbour = nn && is_front(*nn, out.d);
-            piece.silhouette[i] =
-                !front_neighbour ||
-                glm::length(slope_of(*nn, out) - piece.slope) > settings.crease_slope_tolerance;
+            piece.crease[i] = front_neighbour && glm::length(slope_of(*nn, out) - piece.slope) >
+                                                     settings.crease_slope_tolerance;
+            piece.silhouette[i] = !front_neighbour || piece.crease[i];
             piece.mask_length[i] = 0.0;  // set by chain_mask_lengths below
         }
         // The depth cap bounds work per footprint, not per triangle: a triangle

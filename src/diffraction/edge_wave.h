@@ -72,6 +72,9 @@ struct EdgePiece {
     /// Depth gradient of the face the piece bounds, z = z_v + g.(q - v) on
     /// the face (dimensionless; 0 for a face orthogonal to d).
     glm::dvec2 g{0.0};
+    /// A crease between two front faces (emitted once per face): it lies
+    /// inside the projected obstacle, so no diffracted ray starts there.
+    bool crease = false;
 };
 
 /// c(xi) = 1 - sqrt(1 - |xi|^2) without cancellation (|xi|^2 / 2 for small

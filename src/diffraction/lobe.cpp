@@ -77,6 +77,25 @@ Lobe::Lobe(Aperture aperture, const LobeSettings& settings)
     for (std::size_t j = 0; j < edges.size(); ++j)
         edge_cdf_[j + 1] = edge_cdf_[j] + edge_power_[j] / sum;
     edge_cdf_.back() = 1.0;
+    // Exit points come from outline pieces only, chosen with the same
+    // powers: creases lie inside the projected obstacle, and a piece wholly
+    // outside the footprint disc has no part to start from.
+    std::vector<double> exit_power(edges.size(), 0.0);
+    double outline = 0.0;
+    for (std::size_t j = 0; j < edges.size(); ++j) {
+        const EdgePiece& e = edges[j];
+        double s0 = 0, s1 = 0;
+        if (!e.crease && clip_segment_to_disk(e.v - 0.5 * e.e, e.v + 0.5 * e.e,
+                                              aperture_.footprint_radius, s0, s1))
+            exit_power[j] = edge_power_[j];
+        outline += exit_power[j];
+    }
+    if (outline > 0.0) {
+        exit_cdf_.assign(edges.size() + 1, 0.0);
+        for (std::size_t j = 0; j < edges.size(); ++j)
+            exit_cdf_[j + 1] = exit_cdf_[j] + exit_power[j] / outline;
+        exit_cdf_.back() = 1.0;
+    }
     field_ = LobeSimd(edges, aperture_.k);
 
     // P0_hat (B.14-B.16): a Gaussian of covariance (Sigma0^-1 + sigma_xi^-2 I)^-1
@@ -157,16 +176,21 @@ LobeSample Lobe::sample(double u_select, glm::dvec2 u) const {
     return out;
 }
 
+// Edges of one object can lie behind another's projection (a tower
+// beside a building): such draws are redrawn, and a lobe whose power sits
+// mostly on hidden edges needs more attempts than a lone solid.
+constexpr int kExitAttempts = 64;
+
 std::optional<glm::dvec3> Lobe::sample_exit_point(double u_select, glm::dvec2 u) const {
-    if (empty())
+    if (exit_cdf_.empty())
         return std::nullopt;
-    for (int attempt = 0; attempt < 16; ++attempt) {
+    for (int attempt = 0; attempt < kExitAttempts; ++attempt) {
         // Fresh numbers per attempt: the R2 sequence shifts u (deterministic).
         const double us = fract(u_select + 0.6180339887498949 * attempt);
         const glm::dvec2 uu(fract(u.x + 0.7548776662466927 * attempt),
                             fract(u.y + 0.5698402909980532 * attempt));
         const EdgePiece& e =
-            aperture_.edges[find_cdf_bin(edge_cdf_.data(), edge_cdf_.size() - 1, us)];
+            aperture_.edges[find_cdf_bin(exit_cdf_.data(), exit_cdf_.size() - 1, us)];
         double s0 = 0, s1 = 0;
         const glm::dvec2 a = e.v - 0.5 * e.e, b = e.v + 0.5 * e.e;
         if (!clip_segment_to_disk(a, b, aperture_.footprint_radius, s0, s1))

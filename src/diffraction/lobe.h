@@ -73,14 +73,18 @@ class Lobe {
     /// component, u the point within it.
     LobeSample sample(double u_select, glm::dvec2 u) const;
 
+    /// True when some outline (non-crease) piece carries power, so that
+    /// sample_exit_point can succeed.
+    bool has_exit() const { return !exit_cdf_.empty(); }
     /// A start point for the diffracted ray, world coordinates (m): a point
-    /// on an edge chosen with probability P_j / sum P, uniform along the part
+    /// on an outline (non-crease) edge piece chosen with probability
+    /// P_j / sum P over those pieces, uniform along the part
     /// of the piece inside the footprint, pushed outward along m^ by 1 % to
     /// 25 % of the piece's length, at the depth of the edge there (not R_f / 2
     /// downstream of p, as the paper's code: a sloped edge can lie farther
     /// downstream than that, and the ray would start behind it). Points
     /// whose projection falls on the obstacle (a concave corner) are
-    /// redrawn (up to 16 times, with fresh numbers derived from u); empty if
+    /// redrawn (up to 64 times, with fresh numbers derived from u); empty if
     /// none is found or the lobe is empty. The returned point's projection is
     /// outside every projected triangle of the aperture.
     std::optional<glm::dvec3> sample_exit_point(double u_select, glm::dvec2 u) const;
@@ -104,6 +108,7 @@ class Lobe {
     LobeSimd field_;  ///< the edges in SIMD form: eval's kernel
     std::vector<double> edge_power_;
     std::vector<double> edge_cdf_;     ///< edges.size() + 1 entries, P_j / sum P accumulated
+    std::vector<double> exit_cdf_;     ///< the same over outline (non-crease) pieces; may be empty
     std::vector<double> alpha1_odds_;  ///< q_j
     double p0_hat_ = 0, d_ = 0, q_ = 0;
 };

@@ -96,6 +96,8 @@ class Loader {
     void add_camera(int camera_index, const dmat4& world, const tinygltf::Node& node);
     void add_light(int light_index, const dmat4& world, const std::string& node_path);
     void read_scene_extras(const tinygltf::Scene& scene, int scene_index);
+    void read_diffraction_parameters(ExtrasReader& extras);
+    void read_irradiance_plane(ExtrasReader reader);
 
     // Accessor reading with full bounds checks.
     struct AccessorView {
@@ -245,7 +247,9 @@ void Loader::read_materials() {
             textures_warned = true;
         }
         ExtrasReader extras(path_, at + ".extras", m.extras);
+        mat.diffraction = extras.get_bool("diffraction").value_or(false);
         extras.reject_unknown_keys();
+        mat.reflectance_hint = p.transmission > 0.0f ? 1.0f : max_component(p.base_color);
         mat.bsdf = make_bsdf(p);
         data_->materials.push_back(std::move(mat));
     }
@@ -591,6 +595,68 @@ void Loader::visit_node(int node_index, const dmat4& parent, int depth) {
         visit_node(child, world, depth + 1);
 }
 
+void Loader::read_diffraction_parameters(ExtrasReader& extras) {
+    DiffractionParameters& dp = data_->defaults.diffraction;
+    const auto wavelength = extras.get_number("wavelength", 0.0, 1e6, true);
+    const auto frequency = extras.get_number("frequency", 0.0, 1e20, true);
+    if (wavelength && frequency)
+        fail(extras.path(), "give wavelength or frequency, not both");
+    if (wavelength)
+        dp.wavelength_m = *wavelength;
+    if (frequency)
+        dp.wavelength_m = DiffractionParameters::kSpeedOfLight / *frequency;
+    dp.sigma_wavelengths = extras.get_number("sigma_wavelengths", 0.0, 1e6, true);
+    dp.footprint_sigmas = extras.get_number("footprint_sigmas", 0.0, 100.0, true);
+    dp.max_edge_over_sigma = extras.get_number("max_edge_over_sigma", 0.0, 100.0, true);
+    dp.max_subdivision_depth = extras.get_int("max_subdivision_depth", 0, 12);
+    dp.far_field_wavelengths = extras.get_number("far_field_wavelengths", 0.0, 1e9);
+    dp.max_diffractions = extras.get_int("max_diffractions", 0, kMaxDepth);
+}
+
+void Loader::read_irradiance_plane(ExtrasReader r) {
+    IrradiancePlaneDesc plane;
+    const auto name = r.get_string("name");
+    const auto center = r.get_numbers("center", 3, -1e30, 1e30);
+    const auto normal = r.get_numbers("normal", 3, -1e30, 1e30);
+    const auto up = r.get_numbers("up", 3, -1e30, 1e30);
+    const auto size = r.get_numbers("size", 2, 0.0, 1e30, true);
+    const auto cells = r.get_int_array("cells", 2, 1, kMaxResolution);
+    plane.hemisphere = r.get_bool("hemisphere").value_or(false);
+    plane.light_tracing = r.get_bool("light_tracing").value_or(false);
+    r.reject_unknown_keys();
+    const auto require = [&](bool present, const char* key) {
+        if (!present)
+            fail(r.path() + "." + key,
+                 "missing (an irradiance plane needs name, center, "
+                 "normal, up, size and cells)");
+    };
+    require(name.has_value(), "name");
+    require(center.has_value(), "center");
+    require(normal.has_value(), "normal");
+    require(up.has_value(), "up");
+    require(size.has_value(), "size");
+    require(cells.has_value(), "cells");
+    const glm::dvec3 n((*normal)[0], (*normal)[1], (*normal)[2]);
+    const glm::dvec3 u((*up)[0], (*up)[1], (*up)[2]);
+    if (!(glm::length(n) > 0.0))
+        fail(r.path() + ".normal", "expected a non-zero vector");
+    if (!(glm::length(glm::cross(n, u)) > 1e-6 * glm::length(n) * glm::length(u)))
+        fail(r.path() + ".up", "expected a vector not parallel to normal");
+    for (const auto& other : data_->irradiance_planes)
+        if (other.name == *name)
+            fail(r.path() + ".name", "a second irradiance plane named '" + *name + "'");
+    // Stored orthonormal: up is made perpendicular to the normal.
+    const glm::dvec3 nn = glm::normalize(n);
+    const glm::dvec3 uu = glm::normalize(u - glm::dot(u, nn) * nn);
+    plane.name = *name;
+    plane.center = *center;
+    plane.normal = {nn.x, nn.y, nn.z};
+    plane.up = {uu.x, uu.y, uu.z};
+    plane.size = {(*size)[0], (*size)[1]};
+    plane.cells = {(*cells)[0], (*cells)[1]};
+    data_->irradiance_planes.push_back(plane);
+}
+
 void Loader::read_scene_extras(const tinygltf::Scene& scene, int scene_index) {
     ExtrasReader extras(path_, "scenes[" + std::to_string(scene_index) + "].extras", scene.extras);
     data_->defaults.spp = extras.get_int("spp", 1, kMaxSpp);
@@ -604,6 +670,12 @@ void Loader::read_scene_extras(const tinygltf::Scene& scene, int scene_index) {
     const auto units = extras.get_choice("light_units", {"photometric", "radiometric"});
     if (units.value_or("photometric") == "radiometric")
         light_unit_scale_ = 1.0;
+    read_diffraction_parameters(extras);
+    if (const tinygltf::Value* planes = extras.get_object_array("irradiance_planes"))
+        for (std::size_t i = 0; i < planes->ArrayLen(); ++i)
+            read_irradiance_plane(ExtrasReader::nested(path_,
+                                                       extras.element_path("irradiance_planes", i),
+                                                       planes->Get(static_cast<int>(i))));
     extras.reject_unknown_keys();
 }
 

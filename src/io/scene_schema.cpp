@@ -27,10 +27,10 @@ std::string describe(const tinygltf::Value& v) {
         return "an object";
     return "null";
 }
-std::string range_text(double min, double max) {
+std::string range_text(double min, double max, bool exclusive_min = false) {
     std::ostringstream s;
     s.precision(15);  // integers up to 2^31 print in full, not as 1.67772e+07
-    s << "in [" << min << ", " << max << "]";
+    s << "in " << (exclusive_min ? "(" : "[") << min << ", " << max << "]";
     return s.str();
 }
 bool is_integer(const tinygltf::Value& v) {
@@ -60,6 +60,75 @@ const tinygltf::Value* ExtrasReader::member(const std::string& key) {
 
 void ExtrasReader::fail(const std::string& key, const std::string& message) const {
     throw_input_error(file_, path_ + "." + key, message);
+}
+
+ExtrasReader ExtrasReader::nested(std::string file, std::string path,
+                                  const tinygltf::Value& object) {
+    ExtrasReader r;
+    r.file_ = std::move(file);
+    r.path_ = std::move(path);
+    if (!object.IsObject())
+        throw_input_error(r.file_, r.path_, "expected an object, got " + describe(object));
+    r.object_ = &object;
+    return r;
+}
+
+std::optional<bool> ExtrasReader::get_bool(const std::string& key) {
+    const tinygltf::Value* v = member(key);
+    if (!v)
+        return std::nullopt;
+    if (!v->IsBool())
+        fail(key, "expected true or false, got " + describe(*v));
+    return v->Get<bool>();
+}
+
+std::optional<double> ExtrasReader::get_number(const std::string& key, double min, double max,
+                                               bool exclusive_min) {
+    const tinygltf::Value* v = member(key);
+    if (!v)
+        return std::nullopt;
+    const double x = v->IsNumber() ? v->GetNumberAsDouble() : 0.0;
+    if (!v->IsNumber() || !std::isfinite(x) || x > max || x < min || (exclusive_min && x == min))
+        fail(key,
+             "expected a number " + range_text(min, max, exclusive_min) + ", got " + describe(*v));
+    return x;
+}
+
+std::optional<std::string> ExtrasReader::get_string(const std::string& key) {
+    const tinygltf::Value* v = member(key);
+    if (!v)
+        return std::nullopt;
+    if (!v->IsString() || v->Get<std::string>().empty())
+        fail(key, "expected a non-empty string, got " + describe(*v));
+    return v->Get<std::string>();
+}
+
+std::optional<std::array<double, 3>> ExtrasReader::get_numbers(const std::string& key,
+                                                               std::size_t n, double min,
+                                                               double max, bool exclusive_min) {
+    const tinygltf::Value* v = member(key);
+    if (!v)
+        return std::nullopt;
+    const std::string expected = "expected an array of " + std::to_string(n) + " numbers " +
+                                 range_text(min, max, exclusive_min);
+    if (!v->IsArray() || v->ArrayLen() != n)
+        fail(key, expected + ", got " + describe(*v));
+    std::array<double, 3> out{0, 0, 0};
+    for (std::size_t i = 0; i < n; ++i) {
+        const tinygltf::Value& e = v->Get(static_cast<int>(i));
+        const double x = e.IsNumber() ? e.GetNumberAsDouble() : 0.0;
+        if (!e.IsNumber() || !std::isfinite(x) || x < min || x > max || (exclusive_min && x == min))
+            fail(key + "[" + std::to_string(i) + "]", expected + ", got " + describe(e));
+        out[i] = x;
+    }
+    return out;
+}
+
+const tinygltf::Value* ExtrasReader::get_object_array(const std::string& key) {
+    const tinygltf::Value* v = member(key);
+    if (v && !v->IsArray())
+        fail(key, "expected an array of objects, got " + describe(*v));
+    return v;
 }
 
 std::optional<int> ExtrasReader::get_int(const std::string& key, int min, int max) {
@@ -106,21 +175,11 @@ std::optional<std::vector<int>> ExtrasReader::get_int_array(const std::string& k
 }
 
 std::optional<vec3> ExtrasReader::get_vec3(const std::string& key, double min, double max) {
-    const tinygltf::Value* v = member(key);
+    const auto v = get_numbers(key, 3, min, max);
     if (!v)
         return std::nullopt;
-    const std::string expected = "expected an array of 3 numbers " + range_text(min, max);
-    if (!v->IsArray() || v->ArrayLen() != 3)
-        fail(key, expected + ", got " + describe(*v));
-    vec3 out;
-    for (int i = 0; i < 3; ++i) {
-        const tinygltf::Value& e = v->Get(i);
-        const double x = e.IsNumber() ? e.GetNumberAsDouble() : 0.0;
-        if (!e.IsNumber() || !std::isfinite(x) || x < min || x > max)
-            fail(key + "[" + std::to_string(i) + "]", expected + ", got " + describe(e));
-        out[i] = static_cast<float>(x);
-    }
-    return out;
+    return vec3(static_cast<float>((*v)[0]), static_cast<float>((*v)[1]),
+                static_cast<float>((*v)[2]));
 }
 
 void ExtrasReader::reject_unknown_keys() const {

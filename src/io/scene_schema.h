@@ -6,6 +6,7 @@
 
 #include <tiny_gltf.h>
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,7 +23,27 @@ class ExtrasReader {
     /// ignored). `path` is the JSON path of `extras`, e.g. "scenes[0].extras".
     ExtrasReader(std::string file, std::string path, const tinygltf::Value& extras);
 
+    /// Reads a nested object (an element of an array, say) with the same
+    /// checks; `path` is its own JSON path.
+    static ExtrasReader nested(std::string file, std::string path, const tinygltf::Value& object);
+
     std::optional<int> get_int(const std::string& key, int min, int max);
+    std::optional<bool> get_bool(const std::string& key);
+    /// A finite number in (min, max] if `exclusive_min`, else [min, max].
+    std::optional<double> get_number(const std::string& key, double min, double max,
+                                     bool exclusive_min = false);
+    std::optional<std::string> get_string(const std::string& key);
+    /// An array of `n` numbers (n <= 3), each in [min, max] (or (min, max]).
+    std::optional<std::array<double, 3>> get_numbers(const std::string& key, std::size_t n,
+                                                     double min, double max,
+                                                     bool exclusive_min = false);
+    /// An array of objects; read each with nested(file(), element_path(key, i), ...).
+    const tinygltf::Value* get_object_array(const std::string& key);
+    std::string element_path(const std::string& key, std::size_t i) const {
+        return path_ + "." + key + "[" + std::to_string(i) + "]";
+    }
+    const std::string& file() const { return file_; }
+    const std::string& path() const { return path_; }  ///< JSON path of this object
     /// A string that must be one of `choices`.
     std::optional<std::string> get_choice(const std::string& key,
                                           const std::vector<std::string>& choices);
@@ -37,6 +58,7 @@ class ExtrasReader {
     void reject_unknown_keys() const;
 
   private:
+    ExtrasReader() = default;
     const tinygltf::Value* member(const std::string& key);
     [[noreturn]] void fail(const std::string& key, const std::string& message) const;
     std::string file_, path_;

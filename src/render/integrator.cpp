@@ -1,123 +1,157 @@
 #include "render/integrator.h"
 
+#include <chrono>
+
 #include "core/frame.h"
 #include "geometry/ray_offset.h"
+#include "render/diffraction_vertex.h"
+#include "render/direct_light.h"
+#include "render/interaction.h"
 
 namespace fsdiff {
 
 namespace {
 
-struct Interaction {
-    SurfacePoint sp;
-    vec3 ng;  // unit geometric normal, front side (CCW winding)
-    Frame frame;
-    const detail::Material* material;
-    int area_light;  // index into scene.lights, or -1
+// The path's state between vertices.
+struct PathState {
+    vec3 o, d;            // the next ray
+    Spectrum beta{1.0f};  // throughput
+    bool specular;        // the ray was chosen by a delta lobe (or is the camera ray)
+    float prev_pdf;       // its density per unit solid angle, for MIS at emission it hits
+    vec3 prev_p;          // where it was chosen
 };
 
-Interaction make_interaction(const detail::SceneData& scene, const RayHit& hit) {
-    const Mesh& mesh = scene.meshes[hit.mesh];
-    const glm::uvec3 tri = mesh.triangles[hit.triangle];
-    Interaction it;
-    it.sp = surface_point(mesh.positions[tri.x], mesh.positions[tri.y], mesh.positions[tri.z],
-                          hit.b1, hit.b2);
-    it.ng = glm::normalize(mesh.area_normal(hit.triangle));
-    it.frame = Frame(it.ng);
-    it.material = &scene.materials[static_cast<std::size_t>(mesh.material)];
-    const auto& lights = scene.area_light_of[hit.mesh];
-    it.area_light = lights.empty() ? -1 : lights[hit.triangle];
-    return it;
-}
-
-// Next-event estimation: one light chosen by power, one point on it, one
-// shadow ray. Returns the MIS-weighted contribution, without the path
-// throughput.
-Spectrum sample_direct(const detail::SceneData& scene, const IntegratorSettings& settings,
-                       const Interaction& it, const Bsdf& bsdf, const vec3& wo_local, Rng& rng,
-                       RayCounters& counters) {
-    const std::size_t index = scene.light_sampler.sample(rng.uniform());
-    const float pmf = scene.light_sampler.pmf(index);
-    const vec2 u(rng.uniform(), rng.uniform());
-    const LightSample ls = scene.lights[index]->sample(it.sp.p, u);
-    if (!(ls.pdf > 0.0f) || is_black(ls.li))
-        return Spectrum(0.0f);
-    const Spectrum f = bsdf.eval(wo_local, it.frame.to_local(ls.wi));
-    if (is_black(f))
-        return Spectrum(0.0f);
-
-    const vec3 origin = offset_ray_origin(it.sp, it.ng, ls.wi);
-    ++counters.shadow;
-    // The target is already offset off the light, so t in [0, 1) of the
-    // unnormalised direction covers exactly the open segment.
-    const bool blocked = ls.at_infinity ? scene.bvh.occluded(origin, ls.wi)
-                                        : scene.bvh.occluded(origin, ls.target - origin, 1.0f);
-    if (blocked)
-        return Spectrum(0.0f);
-
-    const float light_pdf = pmf * ls.pdf;
-    float weight = 1.0f;
-    if (!ls.delta && settings.strategy == Strategy::Mis)
-        weight = power_heuristic(light_pdf, bsdf.pdf(wo_local, it.frame.to_local(ls.wi)));
-    return f * ls.li * (weight / light_pdf);
+// Scatters the path through the lobe: next-event estimation from the exit
+// point, then a lobe sample. Returns false when the path ends here.
+// `scale` is 1 / (the probability of having chosen the lobe).
+bool scatter_through_lobe(const detail::SceneData& scene, const IntegratorSettings& settings,
+                          const diffraction::Lobe& lobe, double scale, PathState& path,
+                          Spectrum& radiance, Rng& rng, RayCounters& counters,
+                          DiffractionCounters& dc) {
+    const auto exit = lobe.sample_exit_point(rng.uniform(), {rng.uniform(), rng.uniform()});
+    if (!exit) {
+        ++dc.no_exit;
+        return false;
+    }
+    const vec3 x(*exit);
+    const glm::dvec3 axis = lobe.aperture().d;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (settings.strategy != Strategy::BsdfOnly && !scene.light_sampler.empty()) {
+        // g per unit solid angle is g_xi cos(theta_o); the lobe's own density
+        // per unit solid angle is pdf_xi cos(theta_o) (lobe.h).
+        const auto respond = [&](const vec3& wi) {
+            const glm::dvec3 w(wi);
+            const double cos_o = glm::dot(w, axis);
+            if (!(cos_o > 0.0))
+                return VertexResponse{};
+            const glm::dvec2 xi = lobe.to_xi(w);
+            return VertexResponse{Spectrum(static_cast<float>(lobe.eval(xi) * cos_o * scale)),
+                                  static_cast<float>(lobe.pdf(xi) * cos_o)};
+        };
+        radiance += path.beta * sample_direct_light(
+                                    scene, settings.strategy, x, [&](const vec3&) { return x; },
+                                    respond, rng, counters);
+    }
+    LobeContinuation next;
+    const bool ok = sample_lobe_direction(lobe, scale, rng, next);
+    dc.eval_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!ok)
+        return false;
+    path.beta *= next.throughput_factor;
+    path.specular = false;
+    path.prev_pdf = next.pdf;
+    path.prev_p = x;
+    path.o = x;  // off every surface: outside the projected obstacle (lobe.h)
+    path.d = next.d;
+    ++dc.diffracted;
+    return true;
 }
 
 }  // namespace
 
 Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& settings, vec3 o,
-                    vec3 d, Rng& rng, RayCounters& counters) {
-    Spectrum radiance(0.0f), beta(1.0f);
-    bool specular = true;  // the camera ray: emission seen directly has weight 1
-    float prev_bsdf_pdf = 0.0f;
-    vec3 prev_p = o;
+                    vec3 d, Rng& rng, RayCounters& counters,
+                    DiffractionCounters* diffraction_counters, const PathStart& start) {
+    Spectrum radiance(0.0f);
+    PathState path{o, d, Spectrum(1.0f), start.specular, start.pdf, o};
+    const DiffractionConfig* diffraction = scene.footprint ? settings.diffraction : nullptr;
+    int diffractions = 0;
     ++counters.camera;
     for (int depth = 0;; ++depth) {
-        const RayHit hit = scene.bvh.intersect(o, d);
+        const RayHit hit = scene.bvh.intersect(path.o, path.d);
         if (!hit.valid()) {
-            radiance += beta * scene.background;
+            radiance += path.beta * scene.background;
             break;
         }
         const Interaction it = make_interaction(scene, hit);
 
         if (it.area_light >= 0) {
             const auto& light = static_cast<const AreaLight&>(*scene.lights[it.area_light]);
-            const Spectrum le = light.emitted(-d);
+            const Spectrum le = light.emitted(-path.d);
             if (!is_black(le)) {
-                if (specular || settings.strategy == Strategy::BsdfOnly) {
-                    radiance += beta * le;
+                if (path.specular || settings.strategy == Strategy::BsdfOnly) {
+                    radiance += path.beta * le;
                 } else if (settings.strategy == Strategy::Mis) {
                     const float light_pdf =
                         scene.light_sampler.pmf(static_cast<std::size_t>(it.area_light)) *
-                        light.pdf(prev_p, it.sp.p, d);
-                    radiance += beta * le * power_heuristic(prev_bsdf_pdf, light_pdf);
+                        light.pdf(path.prev_p, it.sp.p, path.d);
+                    radiance += path.beta * le * power_heuristic(path.prev_pdf, light_pdf);
                 }
             }
         }
         if (depth >= settings.max_depth)
             break;
 
-        const Bsdf& bsdf = *it.material->bsdf;
-        const vec3 wo_local = it.frame.to_local(-d);
-        if (!bsdf.is_delta() && settings.strategy != Strategy::BsdfOnly &&
-            !scene.light_sampler.empty())
-            radiance += beta * sample_direct(scene, settings, it, bsdf, wo_local, rng, counters);
+        bool diffracted = false;
+        if (diffraction) {
+            diffraction::Lobe lobe;
+            const double p_lobe =
+                choose_lobe(*scene.footprint, *diffraction, *it.material, it.sp.p, it.ng, path.o,
+                            path.d, diffractions, lobe, path.beta, rng, *diffraction_counters);
+            if (p_lobe > 0.0) {
+                if (!scatter_through_lobe(scene, settings, lobe, 1.0 / p_lobe, path, radiance, rng,
+                                          counters, *diffraction_counters))
+                    break;
+                ++diffractions;
+                diffracted = true;
+            }
+        }
 
-        const vec2 u(rng.uniform(), rng.uniform());
-        const auto bs = bsdf.sample(wo_local, u, rng.uniform());
-        if (!bs || is_black(bs->weight))
-            break;
-        beta *= bs->weight;
-        specular = bs->delta;
-        prev_bsdf_pdf = bs->pdf;
-        prev_p = it.sp.p;
-        d = glm::normalize(it.frame.to_world(bs->wi));
-        o = offset_ray_origin(it.sp, it.ng, d);
+        if (!diffracted) {
+            const Bsdf& bsdf = *it.material->bsdf;
+            const vec3 wo_local = it.frame.to_local(-path.d);
+            if (!bsdf.is_delta() && settings.strategy != Strategy::BsdfOnly &&
+                !scene.light_sampler.empty()) {
+                const auto origin = [&](const vec3& wi) {
+                    return offset_ray_origin(it.sp, it.ng, wi);
+                };
+                const auto respond = [&](const vec3& wi) {
+                    const vec3 wi_local = it.frame.to_local(wi);
+                    return VertexResponse{bsdf.eval(wo_local, wi_local),
+                                          bsdf.pdf(wo_local, wi_local)};
+                };
+                radiance += path.beta * sample_direct_light(scene, settings.strategy, it.sp.p,
+                                                            origin, respond, rng, counters);
+            }
+
+            const vec2 u(rng.uniform(), rng.uniform());
+            const auto bs = bsdf.sample(wo_local, u, rng.uniform());
+            if (!bs || is_black(bs->weight))
+                break;
+            path.beta *= bs->weight;
+            path.specular = bs->delta;
+            path.prev_pdf = bs->pdf;
+            path.prev_p = it.sp.p;
+            path.d = glm::normalize(it.frame.to_world(bs->wi));
+            path.o = offset_ray_origin(it.sp, it.ng, path.d);
+        }
         ++counters.bounce;
 
         if (depth + 1 >= settings.russian_roulette_depth) {
-            const float q = std::min(0.95f, max_component(beta));
+            const float q = std::min(0.95f, max_component(path.beta));
             if (!(rng.uniform() < q))
                 break;
-            beta /= q;
+            path.beta /= q;
         }
     }
     return radiance;

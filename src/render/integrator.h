@@ -20,14 +20,33 @@ struct RayCounters {
     std::uint64_t camera = 0, bounce = 0, shadow = 0;
 };
 
+struct DiffractionConfig;
+struct DiffractionCounters;
+
 struct IntegratorSettings {
     int max_depth = 8;
     int russian_roulette_depth = 3;
     Strategy strategy = Strategy::Mis;
+    /// Null: no diffraction (the plain path tracer). Otherwise hits on the
+    /// front faces of diffracting materials may scatter through a lobe
+    /// (render/diffraction_vertex.h); needs scene.footprint.
+    const DiffractionConfig* diffraction = nullptr;
 };
 
-/// Radiance arriving at o along -d (d: unit direction of the camera ray).
+/// How the path's first ray was chosen, for the MIS weight of emission it
+/// hits. A camera ray is `specular` (emission seen directly has weight 1);
+/// an irradiance-plane cell samples its ray with a density per unit solid
+/// angle (`pdf`) that competes with its own next-event estimation.
+struct PathStart {
+    bool specular = true;
+    float pdf = 0.0f;
+};
+
+/// Radiance arriving at o along -d (d: unit direction of the first ray).
+/// `diffraction_counters` may be null when settings.diffraction is.
 Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& settings, vec3 o,
-                    vec3 d, Rng& rng, RayCounters& counters);
+                    vec3 d, Rng& rng, RayCounters& counters,
+                    DiffractionCounters* diffraction_counters = nullptr,
+                    const PathStart& start = {});
 
 }  // namespace fsdiff

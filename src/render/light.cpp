@@ -1,5 +1,6 @@
 #include "render/light.h"
 
+#include "core/frame.h"
 #include "core/warp.h"
 
 namespace fsdiff {
@@ -27,6 +28,10 @@ class PointLight final : public Light {
     LightSample sample(const vec3& ref, vec2) const override {
         return from_point(p_, ref, intensity_);
     }
+    EmissionSample sample_emission(vec2, vec2 u, const vec3&, float) const override {
+        // Uniform on the sphere: density 1 / (4 pi) per unit solid angle.
+        return {p_, square_to_uniform_sphere(u), 4.0f * kPi * intensity_};
+    }
     float power(float) const override { return 4.0f * kPi * luminance(intensity_); }
     bool is_delta() const override { return true; }
 
@@ -50,6 +55,16 @@ class SpotLight final : public Light {
             return LightSample{};
         s.li *= f;
         return s;
+    }
+    EmissionSample sample_emission(vec2, vec2 u, const vec3&, float) const override {
+        // Uniform in the outer cone: density 1 / (2 pi (1 - cos_outer)).
+        const float cos_t = 1.0f - u.x * (1.0f - cos_outer_);
+        const float sin_t = std::sqrt(std::max(0.0f, 1.0f - cos_t * cos_t));
+        const float phi = 2.0f * kPi * u.y;
+        const vec3 local(sin_t * std::cos(phi), sin_t * std::sin(phi), cos_t);
+        const vec3 d = glm::normalize(Frame(axis_).to_world(local));
+        const float solid_angle = 2.0f * kPi * (1.0f - cos_outer_);
+        return {p_, d, intensity_ * (falloff(cos_t) * solid_angle)};
     }
     float power(float) const override {
         // Exact: full intensity inside the inner cone, and the squared ramp
@@ -88,6 +103,14 @@ class DirectionalLight final : public Light {
         s.at_infinity = true;
         s.delta = true;
         return s;
+    }
+    EmissionSample sample_emission(vec2 u, vec2, const vec3& center, float radius) const override {
+        // Uniform on the disc of radius r facing the light, a radius behind
+        // the bounding sphere: density 1 / (pi r^2) per unit area.
+        const Frame f(dir_);
+        const vec2 q = square_to_disk(u) * radius;
+        const vec3 o = center - radius * dir_ + q.x * f.s + q.y * f.t;
+        return {o, dir_, e_ * (kPi * radius * radius)};
     }
     float power(float scene_radius) const override {
         return kPi * scene_radius * scene_radius * luminance(e_);
@@ -154,6 +177,26 @@ float AreaLight::pdf(const vec3& ref, const vec3& p_light, const vec3& wi) const
     if (!(cos_l > 0.0f) || is_black(emitted(-wi)))
         return 0.0f;
     return glm::dot(to, to) / (cos_l * area_);
+}
+
+EmissionSample AreaLight::sample_emission(vec2 u_position, vec2 u_direction, const vec3&,
+                                          float) const {
+    // A point uniform on the triangle (density 1 / A), a cosine-distributed
+    // direction on the emitting side (density cos / pi), either side with
+    // probability 1/2 when double-sided: power = L cos / (densities) = pi A L
+    // (times 2 for two sides).
+    const vec2 b = square_to_triangle(u_position);
+    const SurfacePoint sp = surface_point(v0_, v1_, v2_, b.x, b.y);
+    vec2 ud = u_direction;
+    float side = 1.0f, sides = 1.0f;
+    if (double_sided_) {
+        sides = 2.0f;
+        side = ud.x < 0.5f ? 1.0f : -1.0f;
+        ud.x = ud.x < 0.5f ? 2.0f * ud.x : 2.0f * ud.x - 1.0f;
+    }
+    const vec3 n = side * n_;
+    const vec3 d = glm::normalize(Frame(n).to_world(square_to_cosine_hemisphere(ud)));
+    return {offset_ray_origin(sp, n_, d), d, radiance_ * (kPi * area_ * sides)};
 }
 
 float AreaLight::power(float) const {

@@ -27,11 +27,26 @@ struct LightSample {
     bool delta = false;
 };
 
+/// A ray leaving a light, for light tracing: `power` is the ray's share of
+/// the emitted power (W) divided by the density it was drawn with, so that
+/// the mean over rays of `power` times any quantity carried along them is
+/// the power-weighted integral of that quantity.
+struct EmissionSample {
+    vec3 o{0.0f}, d{0.0f, 0.0f, 1.0f};  ///< origin (world, m), unit direction
+    Spectrum power{0.0f};               ///< W per unit (area x solid angle) density
+};
+
 class Light {
   public:
     virtual ~Light() = default;
     /// Samples incident light at world point `ref`; pdf 0 means no sample.
     virtual LightSample sample(const vec3& ref, vec2 u) const = 0;
+    /// Samples a ray leaving the light (four uniform numbers). Directional
+    /// lights shoot from a disc of radius `scene_radius` perpendicular to
+    /// their direction, covering the bounding sphere at `scene_center`.
+    /// power 0 means no ray.
+    virtual EmissionSample sample_emission(vec2 u_position, vec2 u_direction,
+                                           const vec3& scene_center, float scene_radius) const = 0;
     /// Total emitted power estimate (W), used to choose lights.
     virtual float power(float scene_radius) const = 0;
     virtual bool is_delta() const = 0;
@@ -51,6 +66,8 @@ class AreaLight final : public Light {
     AreaLight(const vec3& v0, const vec3& v1, const vec3& v2, const Spectrum& radiance,
               bool double_sided);
     LightSample sample(const vec3& ref, vec2 u) const override;
+    EmissionSample sample_emission(vec2 u_position, vec2 u_direction, const vec3& scene_center,
+                                   float scene_radius) const override;
     float power(float scene_radius) const override;
     bool is_delta() const override { return false; }
 

@@ -8,10 +8,13 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -20,7 +23,10 @@
 #include "fsdiff/render.h"
 #include "fsdiff/version.h"
 #include "render/camera.h"
+#include "render/diffraction_vertex.h"
 #include "render/integrator.h"
+#include "render/irradiance_plane.h"
+#include "render/light_tracer.h"
 #include "render/scene_data.h"
 
 namespace fsdiff {
@@ -56,17 +62,22 @@ void check_range(const char* what, int value, int lo, int hi) {
 
 struct TileCounters {
     RayCounters rays;
+    DiffractionCounters diffraction;
     std::uint64_t invalid = 0, samples = 0;
 };
 
+// One pixel sample: the radiance of a camera ray or an irradiance-plane
+// estimate, at raster position `raster`, with the pixel sample's own stream.
+using PixelEstimator = std::function<Spectrum(vec2 raster, Rng&, TileCounters&)>;
+
 // Renders one tile into the image; each pixel is written by exactly one call.
 struct TileRenderer {
-    const detail::SceneData& scene;
-    const Camera& camera;
-    const IntegratorSettings& integrator;
+    const PixelEstimator& estimate;
     std::uint64_t seed;
     int spp, width, height;
     Image& image;
+    /// 3: RGB; 1: the mean of the three (irradiance planes).
+    int channels;
 
     /// Returns false, leaving the tile unfinished, when stop() turns true
     /// (checked before every pixel, so Ctrl-C is seen within one pixel's samples).
@@ -84,17 +95,18 @@ struct TileRenderer {
                     Rng rng = Rng::for_sample(seed, pixel, static_cast<std::uint64_t>(s));
                     const vec2 raster(static_cast<float>(x) + rng.uniform(),
                                       static_cast<float>(y) + rng.uniform());
-                    const CameraRay ray = camera.generate(raster);
-                    const Spectrum l =
-                        trace_path(scene, integrator, ray.o, ray.d, rng, counters.rays);
+                    const Spectrum l = estimate(raster, rng, counters);
                     if (is_finite(l))
                         sum += dvec3(l);
                     else
                         ++counters.invalid;
                 }
                 const dvec3 mean = sum / static_cast<double>(spp);
-                for (int c = 0; c < 3; ++c)
-                    image.pixels[pixel * 3 + c] = static_cast<float>(mean[c]);
+                if (channels == 1)
+                    image.pixels[pixel] = static_cast<float>((mean.x + mean.y + mean.z) / 3.0);
+                else
+                    for (int c = 0; c < 3; ++c)
+                        image.pixels[pixel * 3 + c] = static_cast<float>(mean[c]);
                 counters.samples += static_cast<std::uint64_t>(spp);
             }
         return true;
@@ -108,12 +120,35 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
     const detail::SceneData& scene = scene_handle.data();
     const auto& defaults = scene.defaults;
 
+    const IrradiancePlaneDesc* plane_desc = nullptr;
     CameraDesc fallback;
-    const CameraDesc& cam_desc = select_camera(scene, settings.camera, fallback);
+    const CameraDesc* cam_desc = nullptr;
+    if (!settings.irradiance_plane.empty()) {
+        std::string known;
+        for (const auto& p : scene.irradiance_planes) {
+            if (p.name == settings.irradiance_plane)
+                plane_desc = &p;
+            known += (known.empty() ? "" : ", ") + p.name;
+        }
+        if (!plane_desc)
+            throw Error(Error::Kind::Usage, "--irradiance-plane: no irradiance plane named '" +
+                                                settings.irradiance_plane + "' (the scene has: " +
+                                                (known.empty() ? "none" : known) + ")");
+    } else {
+        cam_desc = &select_camera(scene, settings.camera, fallback);
+    }
     const int spp = settings.spp.value_or(defaults.spp.value_or(16));
     const int max_depth = settings.max_depth.value_or(defaults.max_depth.value_or(8));
     int width = 640, height = 0;
-    if (settings.width) {
+    if (plane_desc) {
+        if (settings.width)
+            throw Error(Error::Kind::Usage,
+                        "--resolution: an irradiance plane's size is its cells (" +
+                            std::to_string(plane_desc->cells[0]) + "x" +
+                            std::to_string(plane_desc->cells[1]) + "), set in the scene");
+        width = plane_desc->cells[0];
+        height = plane_desc->cells[1];
+    } else if (settings.width) {
         width = *settings.width;
         height = settings.height.value_or(0);
     } else if (defaults.width) {
@@ -121,9 +156,9 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
         height = defaults.height.value_or(0);
     }
     if (height == 0) {  // not given: keep the camera's own aspect ratio
-        const double h = std::round(width / static_cast<double>(cam_desc.natural_aspect()));
+        const double h = std::round(width / static_cast<double>(cam_desc->natural_aspect()));
         if (!(h >= 1.0 && h <= kMaxResolution))
-            throw Error(Error::Kind::Usage, "camera '" + cam_desc.name +
+            throw Error(Error::Kind::Usage, "camera '" + cam_desc->name +
                                                 "': its aspect ratio gives an image height of " +
                                                 std::to_string(static_cast<long long>(h)) +
                                                 " for width " + std::to_string(width) +
@@ -139,17 +174,40 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     check_range("threads", threads, 1, 4096);
 
-    const Camera camera(cam_desc, width, height);
     IntegratorSettings integrator;
     integrator.max_depth = max_depth;
     integrator.russian_roulette_depth = settings.russian_roulette_depth;
     integrator.strategy = settings.strategy;
+    // Diffraction runs when some material asks for it and the caller did
+    // not turn it off; the parameters are checked even when it does not.
+    const DiffractionConfig diffraction =
+        resolve_diffraction(defaults.diffraction.overridden_by(settings.diffraction));
+    const bool diffracting = scene.footprint && !settings.no_diffraction;
+    if (diffracting)
+        integrator.diffraction = &diffraction;
 
     Image image;
     image.width = width;
     image.height = height;
-    image.channel_names = {"R", "G", "B"};
-    image.pixels.assign(static_cast<std::size_t>(width) * height * 3, 0.0f);
+    image.channel_names =
+        plane_desc ? std::vector<std::string>{"E"} : std::vector<std::string>{"R", "G", "B"};
+    image.pixels.assign(static_cast<std::size_t>(width) * height * image.channels(), 0.0f);
+
+    std::optional<Camera> camera;
+    std::optional<IrradiancePlane> plane;
+    PixelEstimator estimate;
+    if (plane_desc) {
+        plane.emplace(*plane_desc);
+        estimate = [&](vec2 raster, Rng& rng, TileCounters& c) {
+            return plane->sample(scene, integrator, raster, rng, c.rays, &c.diffraction);
+        };
+    } else {
+        camera.emplace(*cam_desc, width, height);
+        estimate = [&](vec2 raster, Rng& rng, TileCounters& c) {
+            const CameraRay ray = camera->generate(raster);
+            return trace_path(scene, integrator, ray.o, ray.d, rng, c.rays, &c.diffraction);
+        };
+    }
 
     const int tiles_x = (width + kTileSize - 1) / kTileSize;
     const int tiles_y = (height + kTileSize - 1) / kTileSize;
@@ -174,42 +232,111 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
         return cancelled.load(std::memory_order_relaxed) ||
                (control && control->cancel && control->cancel->load(std::memory_order_relaxed));
     };
-    const TileRenderer tiles{scene, camera, integrator, settings.seed, spp, width, height, image};
-    arena.execute([&] {
-        tbb::parallel_for(
-            tbb::blocked_range<int>(0, tile_count, 1),
-            [&](const tbb::blocked_range<int>& range) {
-                for (int tile = range.begin(); tile != range.end(); ++tile) {
-                    TileCounters counters;
-                    if (!tiles.render((tile % tiles_x) * kTileSize, (tile / tiles_x) * kTileSize,
-                                      counters, stop_requested)) {
-                        cancelled = true;
-                        return;
-                    }
-                    camera_rays += counters.rays.camera;
-                    bounce_rays += counters.rays.bounce;
-                    shadow_rays += counters.rays.shadow;
-                    invalid += counters.invalid;
-                    if (control && control->progress) {
+    DiffractionStats diffraction_stats;
+    const TileRenderer tiles{estimate, settings.seed, spp, width, height, image, image.channels()};
+    if (!(plane && plane->light_tracing())) {
+        arena.execute([&] {
+            tbb::parallel_for(
+                tbb::blocked_range<int>(0, tile_count, 1),
+                [&](const tbb::blocked_range<int>& range) {
+                    for (int tile = range.begin(); tile != range.end(); ++tile) {
+                        TileCounters counters;
+                        if (!tiles.render((tile % tiles_x) * kTileSize,
+                                          (tile / tiles_x) * kTileSize, counters, stop_requested)) {
+                            cancelled = true;
+                            return;
+                        }
+                        camera_rays += counters.rays.camera;
+                        bounce_rays += counters.rays.bounce;
+                        shadow_rays += counters.rays.shadow;
+                        invalid += counters.invalid;
                         std::lock_guard<std::mutex> lock(progress_mutex);
-                        control->progress(samples_done += counters.samples, samples_total);
+                        counters.diffraction.add_to(diffraction_stats);
+                        if (control && control->progress)
+                            control->progress(samples_done += counters.samples, samples_total);
                     }
-                }
-            },
-            tbb::simple_partitioner());
-    });
+                },
+                tbb::simple_partitioner());
+        });
+    } else {
+        // Light tracing (render/light_tracer.h): spp rays per cell in all,
+        // in chunks of a fixed size, each with its own random stream, summed
+        // by a reduction whose tree depends only on the number of chunks:
+        // the image is bit-identical for any thread count.
+        constexpr std::uint64_t kChunk = 4096;
+        const std::uint64_t chunks = (samples_total + kChunk - 1) / kChunk;
+        const std::size_t cell_count = static_cast<std::size_t>(width) * height;
+        LightTracingBounds bounds;
+        {
+            vec3 lo = scene.bounds_min, hi = scene.bounds_max;
+            for (const vec2 r : {vec2(0.0f), vec2(static_cast<float>(width), 0.0f),
+                                 vec2(0.0f, static_cast<float>(height)),
+                                 vec2(static_cast<float>(width), static_cast<float>(height))}) {
+                lo = glm::min(lo, plane->point(r));
+                hi = glm::max(hi, plane->point(r));
+            }
+            bounds.center = 0.5f * (lo + hi);
+            bounds.radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
+        }
+        std::vector<double> sums;
+        arena.execute([&] {
+            sums = tbb::parallel_deterministic_reduce(
+                tbb::blocked_range<std::uint64_t>(0, chunks, 1),
+                std::vector<double>(cell_count, 0.0),
+                [&](const tbb::blocked_range<std::uint64_t>& range, std::vector<double> acc) {
+                    for (std::uint64_t chunk = range.begin(); chunk != range.end(); ++chunk) {
+                        if (stop_requested()) {
+                            cancelled = true;
+                            return acc;
+                        }
+                        TileCounters counters;
+                        const std::uint64_t end = std::min(samples_total, (chunk + 1) * kChunk);
+                        for (std::uint64_t i = chunk * kChunk; i < end; ++i) {
+                            Rng rng = Rng::for_sample(settings.seed, i, 0);
+                            trace_light_ray(scene, integrator, *plane, bounds, rng, counters.rays,
+                                            &counters.diffraction, acc);
+                        }
+                        camera_rays += counters.rays.camera;
+                        bounce_rays += counters.rays.bounce;
+                        std::lock_guard<std::mutex> lock(progress_mutex);
+                        counters.diffraction.add_to(diffraction_stats);
+                        if (control && control->progress)
+                            control->progress(samples_done += end - chunk * kChunk, samples_total);
+                    }
+                    return acc;
+                },
+                [](std::vector<double> a, const std::vector<double>& b) {
+                    for (std::size_t k = 0; k < a.size(); ++k)
+                        a[k] += b[k];
+                    return a;
+                });
+        });
+        const double rays = static_cast<double>(samples_total);
+        for (std::size_t k = 0; k < cell_count; ++k)
+            image.pixels[k] = static_cast<float>(sums[k] / rays);
+    }
     if (cancelled)
         throw Cancelled();
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    image.metadata = {{"Software", std::string("fsdiff ") + version_string()},
-                      {"fsdiff:spp", std::to_string(spp)},
-                      {"fsdiff:seed", std::to_string(settings.seed)},
-                      {"fsdiff:max_depth", std::to_string(max_depth)},
-                      {"fsdiff:camera", cam_desc.name},
-                      {"fsdiff:render_seconds", std::to_string(seconds)},
-                      {"fsdiff:unit", "radiance W m^-2 sr^-1"}};
+    image.metadata = {
+        {"Software", std::string("fsdiff ") + version_string()},
+        {"fsdiff:spp", std::to_string(spp)},
+        {"fsdiff:seed", std::to_string(settings.seed)},
+        {"fsdiff:max_depth", std::to_string(max_depth)},
+        {plane_desc ? "fsdiff:irradiance_plane" : "fsdiff:camera",
+         plane_desc ? plane_desc->name : cam_desc->name},
+        {"fsdiff:render_seconds", std::to_string(seconds)},
+        {"fsdiff:unit", plane_desc ? (plane_desc->hemisphere ? "planar irradiance W m^-2"
+                                                             : "scalar irradiance W m^-2")
+                                   : "radiance W m^-2 sr^-1"},
+        {"fsdiff:diffraction", diffracting ? "on" : "off"}};
+    if (diffracting) {
+        char text[32];  // all significant digits: 500e-9 is not "0.000000"
+        std::snprintf(text, sizeof text, "%.17g", diffraction.wavelength_m);
+        image.metadata.emplace_back("fsdiff:wavelength_m", text);
+    }
     if (stats_out) {
         RenderStats& st = *stats_out;
         st.render_seconds = seconds;
@@ -223,6 +350,9 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
         st.height = height;
         st.spp = spp;
         st.max_depth = max_depth;
+        st.diffraction = diffracting;
+        st.wavelength_m = diffracting ? diffraction.wavelength_m : 0.0;
+        st.diffraction_stats = diffraction_stats;
     }
     return image;
 }

@@ -17,6 +17,22 @@ const std::vector<std::string>& Scene::input_files() const {
     return data_->input_files;
 }
 
+DiffractionParameters DiffractionParameters::overridden_by(const DiffractionParameters& o) const {
+    DiffractionParameters r = *this;
+    const auto take = [](auto& dst, const auto& src) {
+        if (src)
+            dst = src;
+    };
+    take(r.wavelength_m, o.wavelength_m);
+    take(r.sigma_wavelengths, o.sigma_wavelengths);
+    take(r.footprint_sigmas, o.footprint_sigmas);
+    take(r.max_edge_over_sigma, o.max_edge_over_sigma);
+    take(r.max_subdivision_depth, o.max_subdivision_depth);
+    take(r.far_field_wavelengths, o.far_field_wavelengths);
+    take(r.max_diffractions, o.max_diffractions);
+    return r;
+}
+
 namespace detail {
 
 void finalize(SceneData& scene) {
@@ -58,6 +74,23 @@ void finalize(SceneData& scene) {
 
     scene.bvh.build(scene.meshes);
 
+    std::vector<bool> diffracting(scene.meshes.size(), false);
+    std::size_t diffracting_meshes = 0, diffracting_triangles = 0;
+    for (std::size_t m = 0; m < scene.meshes.size(); ++m)
+        if (scene.materials.at(static_cast<std::size_t>(scene.meshes[m].material)).diffraction) {
+            diffracting[m] = true;
+            ++diffracting_meshes;
+            diffracting_triangles += scene.meshes[m].triangles.size();
+        }
+    scene.footprint.reset();
+    if (diffracting_meshes > 0)
+        scene.footprint = std::make_unique<FootprintQuery>(scene.bvh, scene.meshes, diffracting);
+    scene.summary.diffracting_meshes = diffracting_meshes;
+    scene.summary.diffracting_triangles = diffracting_triangles;
+    scene.summary.diffracting_materials = 0;
+    for (const Material& mat : scene.materials)
+        scene.summary.diffracting_materials += mat.diffraction ? 1 : 0;
+
     scene.summary.meshes = scene.meshes.size();
     scene.summary.triangles = triangles;
     scene.summary.emissive_triangles = emissive;
@@ -66,6 +99,9 @@ void finalize(SceneData& scene) {
     scene.summary.cameras.clear();
     for (const auto& c : scene.cameras)
         scene.summary.cameras.push_back(c.name);
+    scene.summary.irradiance_planes.clear();
+    for (const auto& p : scene.irradiance_planes)
+        scene.summary.irradiance_planes.push_back(p.name);
 }
 
 CameraDesc default_camera(const SceneData& scene) {

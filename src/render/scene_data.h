@@ -9,6 +9,7 @@
 
 #include "fsdiff/scene.h"
 #include "geometry/embree_scene.h"
+#include "geometry/footprint_query.h"
 #include "geometry/mesh.h"
 #include "render/camera.h"
 #include "render/light.h"
@@ -22,6 +23,13 @@ struct Material {
     std::unique_ptr<Bsdf> bsdf;
     Spectrum emission{0.0f};    ///< radiance, W m^-2 sr^-1 (emissiveFactor * strength)
     bool double_sided = false;  ///< emission from both sides
+    /// extras.fsdiff.diffraction: hits on this material's front faces build a
+    /// free-space diffraction lobe (render/diffraction_vertex.h).
+    bool diffraction = false;
+    /// Largest directional-hemispherical reflectance the shader can have
+    /// (max of baseColorFactor; 1 for glass): weighs the choice between the
+    /// lobe and the shader at a diffracting hit.
+    float reflectance_hint = 1.0f;
 };
 
 struct SceneData {
@@ -31,6 +39,7 @@ struct SceneData {
     std::vector<std::unique_ptr<Light>>
         lights;  ///< punctual lights; area lights are added by finalize()
     std::vector<CameraDesc> cameras;
+    std::vector<IrradiancePlaneDesc> irradiance_planes;
     Spectrum background{0.0f};  ///< radiance of rays that leave the scene, W m^-2 sr^-1
     SceneRenderDefaults defaults;
     SceneSummary summary;
@@ -42,6 +51,9 @@ struct SceneData {
     LightSampler light_sampler;
     vec3 bounds_min{0.0f}, bounds_max{0.0f};
     EmbreeScene bvh;
+    /// Edge adjacency and the footprint query over the meshes whose material
+    /// diffracts; null when none does (the plain path tracer).
+    std::unique_ptr<FootprintQuery> footprint;
 
     float scene_radius() const { return 0.5f * glm::length(bounds_max - bounds_min); }
 };

@@ -35,6 +35,27 @@ void SceneBuilder::box_inward(const vec3& lo, const vec3& hi, int material) {
     quad(lo + x, z, y, material);  // right, normal -x
 }
 
+void SceneBuilder::box_solid(const vec3& lo, const vec3& hi, int material) {
+    Mesh mesh;
+    mesh.name = "box" + std::to_string(data_->meshes.size());
+    for (int i = 0; i < 8; ++i)  // vertex i: bit 0 -> x, bit 1 -> y, bit 2 -> z at hi
+        mesh.positions.emplace_back((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y,
+                                    (i & 4) ? hi.z : lo.z);
+    // Each face's corners counter-clockwise seen from outside.
+    const unsigned faces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
+                                  {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+    for (const auto& f : faces) {
+        mesh.triangles.emplace_back(f[0], f[1], f[2]);
+        mesh.triangles.emplace_back(f[0], f[2], f[3]);
+    }
+    mesh.material = material;
+    data_->meshes.push_back(std::move(mesh));
+}
+
+void SceneBuilder::set_diffraction(int material, bool on) {
+    data_->materials.at(static_cast<std::size_t>(material)).diffraction = on;
+}
+
 void SceneBuilder::point_light(const vec3& position, const Spectrum& intensity) {
     data_->lights.push_back(make_point_light(position, intensity));
     ++data_->summary.point_lights;

@@ -20,6 +20,11 @@ class SceneBuilder {
     void quad(const vec3& corner, const vec3& u, const vec3& v, int material);
     /// An axis-aligned box whose faces point inwards (an enclosure).
     void box_inward(const vec3& lo, const vec3& hi, int material);
+    /// A closed axis-aligned box, one welded mesh of 12 triangles, faces
+    /// pointing outwards (a solid obstacle: a building, a screen).
+    void box_solid(const vec3& lo, const vec3& hi, int material);
+    /// The material's diffraction switch (extras.fsdiff.diffraction).
+    void set_diffraction(int material, bool on = true);
     void point_light(const vec3& position, const Spectrum& intensity);
     /// Orthographic camera at `eye` looking along `forward` with `up`, half
     /// height `ymag` (half width follows the image aspect).

@@ -1,0 +1,144 @@
+#include "render/diffraction_vertex.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "fsdiff/error.h"
+
+namespace fsdiff {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void require(bool ok, const char* name, const std::string& expected, double value) {
+    if (!ok)
+        throw Error(Error::Kind::Usage, std::string("diffraction parameter ") + name +
+                                            ": expected " + expected + ", got " +
+                                            std::to_string(value));
+}
+
+}  // namespace
+
+DiffractionConfig resolve_diffraction(const DiffractionParameters& p) {
+    using P = DiffractionParameters;
+    DiffractionConfig c;
+    c.wavelength_m = p.wavelength_m.value_or(P::kDefaultWavelength);
+    const double sigma_wavelengths = p.sigma_wavelengths.value_or(P::kDefaultSigmaWavelengths);
+    c.aperture.footprint_sigmas = p.footprint_sigmas.value_or(P::kDefaultFootprintSigmas);
+    c.aperture.max_edge_over_sigma = p.max_edge_over_sigma.value_or(P::kDefaultMaxEdgeOverSigma);
+    c.aperture.max_subdivision_depth =
+        p.max_subdivision_depth.value_or(P::kDefaultMaxSubdivisionDepth);
+    const double far_field = p.far_field_wavelengths.value_or(P::kDefaultFarFieldWavelengths);
+    c.max_diffractions = p.max_diffractions.value_or(P::kDefaultMaxDiffractions);
+
+    require(std::isfinite(c.wavelength_m) && c.wavelength_m > 0 && c.wavelength_m <= 1e6,
+            "wavelength", "a length in (0, 1e6] m", c.wavelength_m);
+    require(std::isfinite(sigma_wavelengths) && sigma_wavelengths > 0 && sigma_wavelengths <= 1e6,
+            "sigma_wavelengths", "a number in (0, 1e6]", sigma_wavelengths);
+    require(c.aperture.footprint_sigmas > 0 && c.aperture.footprint_sigmas <= 100,
+            "footprint_sigmas", "a number in (0, 100]", c.aperture.footprint_sigmas);
+    require(c.aperture.max_edge_over_sigma > 0 && c.aperture.max_edge_over_sigma <= 100,
+            "max_edge_over_sigma", "a number in (0, 100]", c.aperture.max_edge_over_sigma);
+    require(c.aperture.max_subdivision_depth >= 0 && c.aperture.max_subdivision_depth <= 12,
+            "max_subdivision_depth", "an integer in [0, 12]", c.aperture.max_subdivision_depth);
+    require(std::isfinite(far_field) && far_field >= 0 && far_field <= 1e9, "far_field_wavelengths",
+            "a number in [0, 1e9]", far_field);
+    require(c.max_diffractions >= 0 && c.max_diffractions <= kMaxDepth, "max_diffractions",
+            "an integer in [0, " + std::to_string(kMaxDepth) + "]", c.max_diffractions);
+    c.sigma_m = sigma_wavelengths * c.wavelength_m;
+    c.far_field_m = far_field * c.wavelength_m;
+    return c;
+}
+
+void DiffractionCounters::add_to(DiffractionStats& s) const {
+    s.footprint_queries += queries;
+    s.footprint_skips += skips;
+    s.lobes += lobes;
+    s.lobe_edges += edges;
+    s.quality_sum += quality_sum;
+    s.diffracted += diffracted;
+    s.no_exit_point += no_exit;
+    s.query_seconds += query_seconds;
+    s.build_seconds += build_seconds;
+    s.eval_seconds += eval_seconds;
+}
+
+bool build_lobe(const FootprintQuery& query, const DiffractionConfig& config, const glm::dvec3& p,
+                const glm::dvec3& d, diffraction::Lobe& lobe, DiffractionCounters& counters) {
+    // One gather buffer per thread: its vectors keep their capacity.
+    thread_local FootprintGather gather;
+    const double radius = config.footprint_radius();
+    auto t0 = std::chrono::steady_clock::now();
+    ++counters.queries;
+    const bool found = query.gather(p, d, radius, kFootprintDepthRadii * radius, gather);
+    counters.query_seconds += seconds_since(t0);
+    if (!found) {
+        ++counters.skips;
+        return false;
+    }
+    t0 = std::chrono::steady_clock::now();
+    diffraction::Beam beam;
+    beam.p = p;
+    beam.d = d;
+    beam.wavelength_m = config.wavelength_m;
+    beam.sigma_m = config.sigma_m;
+    diffraction::Lobe built(diffraction::build_aperture(gather.triangles, beam, config.aperture),
+                            config.lobe);
+    counters.build_seconds += seconds_since(t0);
+    // A lobe of creases alone (the footprint holds no outline of the
+    // projected obstacle) has nowhere outside the obstacle to start from.
+    if (built.empty() || !built.has_exit() || !(built.diffracted_ratio() > 0.0))
+        return false;
+    ++counters.lobes;
+    counters.edges += built.aperture().edges.size();
+    counters.quality_sum += built.quality();
+    lobe = std::move(built);
+    return true;
+}
+
+double lobe_choice_probability(double diffracted_ratio, double reflectance_hint) {
+    const double d = std::clamp(diffracted_ratio, 0.0, 1.0);
+    const double rho = std::clamp(reflectance_hint, 0.0, 1.0);
+    const double sum = d + (1.0 - d) * rho;
+    return sum > 0.0 ? d / sum : 0.0;
+}
+
+double choose_lobe(const FootprintQuery& query, const DiffractionConfig& config,
+                   const detail::Material& material, const vec3& p, const vec3& ng, const vec3& o,
+                   const vec3& d, int diffractions, diffraction::Lobe& lobe, Spectrum& beta,
+                   Rng& rng, DiffractionCounters& counters) {
+    if (!material.diffraction || diffractions >= config.max_diffractions ||
+        !(glm::dot(ng, d) < 0.0f) ||
+        !(static_cast<double>(glm::length(p - o)) > config.far_field_m))
+        return 0.0;
+    if (!build_lobe(query, config, glm::dvec3(p), glm::dvec3(d), lobe, counters))
+        return 0.0;
+    const double dr = std::clamp(lobe.diffracted_ratio(), 0.0, 1.0);
+    const double p_lobe =
+        lobe_choice_probability(dr, static_cast<double>(material.reflectance_hint));
+    if (static_cast<double>(rng.uniform()) < p_lobe)
+        return p_lobe;
+    beta *= static_cast<float>((1.0 - dr) / (1.0 - p_lobe));
+    return 0.0;
+}
+
+bool sample_lobe_direction(const diffraction::Lobe& lobe, double scale, Rng& rng,
+                           LobeContinuation& out) {
+    const double u_select = static_cast<double>(rng.uniform());
+    const glm::dvec2 u(rng.uniform(), rng.uniform());
+    const diffraction::LobeSample s = lobe.sample(u_select, u);
+    if (!(s.weight > 0.0))
+        return false;
+    const double cos_o = std::sqrt(std::max(0.0, 1.0 - glm::dot(s.xi, s.xi)));
+    out.d = glm::normalize(vec3(lobe.to_world(s.xi)));
+    out.throughput_factor = static_cast<float>(s.weight * scale);
+    out.pdf = static_cast<float>(s.pdf * cos_o);
+    return true;
+}
+
+}  // namespace fsdiff

@@ -1,0 +1,93 @@
+#include "render/irradiance_plane.h"
+
+#include "core/frame.h"
+#include "core/warp.h"
+#include "render/direct_light.h"
+
+namespace fsdiff {
+
+IrradiancePlane::IrradiancePlane(const IrradiancePlaneDesc& desc)
+    : center_(desc.center[0], desc.center[1], desc.center[2]),
+      normal_(glm::normalize(glm::dvec3(desc.normal[0], desc.normal[1], desc.normal[2]))),
+      up_(desc.up[0], desc.up[1], desc.up[2]),
+      size_(desc.size[0], desc.size[1]),
+      cells_(desc.cells[0], desc.cells[1]),
+      hemisphere_(desc.hemisphere),
+      light_tracing_(desc.light_tracing) {
+    up_ = glm::normalize(up_ - glm::dot(up_, normal_) * normal_);
+    right_ = glm::cross(up_, normal_);
+}
+
+vec3 IrradiancePlane::point(vec2 r) const {
+    const double sx = static_cast<double>(r.x) / cells_.x - 0.5;
+    const double sy = 0.5 - static_cast<double>(r.y) / cells_.y;
+    return vec3(center_ + sx * size_.x * right_ + sy * size_.y * up_);
+}
+
+Spectrum IrradiancePlane::sample(const detail::SceneData& scene, const IntegratorSettings& settings,
+                                 vec2 r, Rng& rng, RayCounters& counters,
+                                 DiffractionCounters* dc) const {
+    const vec3 x = point(r);
+    const vec3 n(normal_);
+    const bool hemisphere = hemisphere_;
+    // The sensor's own directional density and "response" (the integrand's
+    // weight: cos(theta) on the front hemisphere, or 1 on the sphere).
+    const auto pdf_of = [&](const vec3& w) {
+        if (!hemisphere)
+            return 1.0f / (4.0f * kPi);
+        return std::max(0.0f, glm::dot(w, n)) / kPi;
+    };
+    Spectrum e(0.0f);
+    if (settings.strategy != Strategy::BsdfOnly && !scene.light_sampler.empty()) {
+        const auto respond = [&](const vec3& wi) {
+            const float c = glm::dot(wi, n);
+            if (hemisphere && !(c > 0.0f))
+                return VertexResponse{};
+            return VertexResponse{Spectrum(hemisphere ? c : 1.0f), pdf_of(wi)};
+        };
+        e += sample_direct_light(
+            scene, settings.strategy, x, [&](const vec3&) { return x; }, respond, rng, counters);
+    }
+    const vec2 u(rng.uniform(), rng.uniform());
+    vec3 w;
+    float weight;  // response / density
+    if (hemisphere) {
+        w = Frame(n).to_world(square_to_cosine_hemisphere(u));
+        weight = kPi;
+    } else {
+        w = square_to_uniform_sphere(u);
+        weight = 4.0f * kPi;
+    }
+    PathStart start;
+    start.specular = false;
+    start.pdf = pdf_of(w);
+    if (!(start.pdf > 0.0f))
+        return e;
+    return e + weight * trace_path(scene, settings, x, glm::normalize(w), rng, counters, dc, start);
+}
+
+bool IrradiancePlane::crossing(const vec3& o, const vec3& d, float t_max, std::size_t& cell,
+                               double& factor) const {
+    const glm::dvec3 od(o), dd(d);
+    const double cos_n = glm::dot(dd, normal_);
+    if (cos_n == 0.0 || (hemisphere_ && !(cos_n < 0.0)))
+        return false;  // parallel, or arriving from behind in planar mode
+    const double t = glm::dot(center_ - od, normal_) / cos_n;
+    if (!(t > 0.0 && t < static_cast<double>(t_max)))
+        return false;
+    const glm::dvec3 q = od + t * dd - center_;
+    const double sx = glm::dot(q, right_) / size_.x + 0.5;  // [0, 1) across the columns
+    const double sy = 0.5 - glm::dot(q, up_) / size_.y;     // [0, 1) down the rows
+    if (!(sx >= 0.0 && sx < 1.0 && sy >= 0.0 && sy < 1.0))
+        return false;
+    const auto col =
+        std::min(static_cast<std::size_t>(sx * cells_.x), static_cast<std::size_t>(cells_.x - 1));
+    const auto row =
+        std::min(static_cast<std::size_t>(sy * cells_.y), static_cast<std::size_t>(cells_.y - 1));
+    cell = row * static_cast<std::size_t>(cells_.x) + col;
+    const double area = size_.x * size_.y / (static_cast<double>(cells_.x) * cells_.y);
+    factor = hemisphere_ ? 1.0 / area : 1.0 / (area * std::abs(cos_n));
+    return true;
+}
+
+}  // namespace fsdiff

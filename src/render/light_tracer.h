@@ -1,0 +1,51 @@
+// Light tracing onto an irradiance plane (IrradiancePlaneDesc::light_tracing):
+// rays leave the lights, scatter through the scene (shaders and
+// diffraction lobes, with the same choices as the path tracer, the lobe
+// built with the ray's own direction of travel d), and every crossing of
+// the plane's rectangle adds the ray's power to the cell it crosses.
+//
+// Why: a diffraction lobe is narrow along its edge (about 1 / (k sigma)
+// rad), so a path traced backwards from a cell reaches a point or
+// directional light through it only when it happens to hit the edge near
+// the one point the stationary-phase condition picks; a ray traced
+// forwards from the light is diffracted wherever it meets an edge and
+// lands where the lobe sends it. Narrow beams through slits and radio
+// shadows converge this way (docs/DIFFRACTION.md).
+//
+// Lights only: the background radiance is not traced from. Russian
+// roulette compares a ray's power with its power at the light.
+//
+// Estimator: with N rays of power P_i (W, EmissionSample), a crossing of a
+// cell of area A adds P_i / (N A) in planar mode (front-side crossings,
+// travelling against the normal: planar irradiance on the front,
+// W m^-2) or P_i / (N A |cos theta|) in whole-sphere mode (both sides:
+// scalar irradiance, W m^-2; its variance grows slowly, logarithmically,
+// with grazing crossings). Shaders are treated as symmetric (the light
+// ray uses the camera ray's sampling weight): exact for Lambert and
+// conductors; refraction into glass misses the radiance factor eta^2.
+#pragma once
+
+#include <vector>
+
+#include "core/rng.h"
+#include "render/integrator.h"
+#include "render/irradiance_plane.h"
+#include "render/scene_data.h"
+
+namespace fsdiff {
+
+/// The sphere directional lights shoot at: it must hold the geometry and
+/// the plane (a plane outside the geometry is still lit directly).
+struct LightTracingBounds {
+    vec3 center{0.0f};
+    float radius = 1.0f;  ///< m
+};
+
+/// Traces one light ray and adds its crossings to `cells` (row-major,
+/// columns x rows): summed over N rays and divided by N, W m^-2.
+void trace_light_ray(const detail::SceneData& scene, const IntegratorSettings& settings,
+                     const IrradiancePlane& plane, const LightTracingBounds& bounds, Rng& rng,
+                     RayCounters& counters, DiffractionCounters* diffraction_counters,
+                     std::vector<double>& cells);
+
+}  // namespace fsdiff

@@ -1,0 +1,434 @@
+// Diffraction in the renderer (render/diffraction_vertex.h): the energy
+// each diffracting vertex passes on, where diffracted rays start, the
+// cases where the diffraction code must change nothing, and a radio scene
+// (one building, a transmitter at 3.5 GHz, an irradiance plane behind it).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "core/rng.h"
+#include "core/warp.h"
+#include "fsdiff/render.h"
+#include "render/diffraction_vertex.h"
+#include "render/integrator.h"
+#include "tests/render/render_stats.h"
+#include "tests/support/plane_quadrature.h"
+#include "tests/support/scene_builder.h"
+
+using namespace fsdiff;
+
+namespace {
+
+constexpr double kRadioWavelength = DiffractionParameters::kSpeedOfLight / 3.5e9;  // m
+
+// A 20 m x 15 m x 10 m building (x in [-10, 10], y in [0, 15], z in
+// [-5, 5]), a transmitter 40 m in front of it (-z) at 10 m height, and a
+// 40 m x 40 m horizontal plane at 1.5 m height behind it (z from 6 to 46,
+// row 0 nearest the building). The transmitter is a point light, or a
+// 40 m x 30 m emitter facing the building, which hides it wholly from the
+// plane's centre and which lobe sampling can hit.
+std::shared_ptr<Scene> radio_scene(int cells, bool area_light) {
+    test::SceneBuilder b;
+    const int wall = b.material(make_lambert(Spectrum(0.2f)));
+    b.set_diffraction(wall);
+    b.box_solid(vec3(-10, 0, -5), vec3(10, 15, 5), wall);
+    if (area_light) {
+        const int emitter = b.material(make_lambert(Spectrum(0.0f)), Spectrum(1.0f));
+        b.quad(vec3(-20, 0, -40), vec3(40, 0, 0), vec3(0, 30, 0), emitter);  // normal +z
+    } else {
+        b.point_light(vec3(0, 10, -40), Spectrum(1.0f));
+    }
+    IrradiancePlaneDesc plane;
+    plane.name = "map";
+    plane.center = {0, 1.5, 26};
+    plane.normal = {0, 1, 0};
+    plane.up = {0, 0, -1};
+    plane.size = {40, 40};
+    plane.cells = {cells, cells};
+    b.data().irradiance_planes.push_back(plane);
+    b.data().defaults.diffraction.wavelength_m = kRadioWavelength;
+    return b.build();
+}
+
+// Whether p lies inside the closed meshes of `scene`: the parity of the
+// crossings of a ray from p in a fixed, generic direction (the solids must
+// be disjoint: coincident faces would be counted once).
+bool inside_closed_geometry(const detail::SceneData& scene, const glm::dvec3& p) {
+    const vec3 dir = glm::normalize(vec3(0.5773f, 0.6110f, 0.5415f));
+    vec3 o(p);
+    int crossings = 0;
+    for (int i = 0; i < 64; ++i) {
+        const RayHit hit = scene.bvh.intersect(o, dir);
+        if (!hit.valid())
+            break;
+        ++crossings;
+        o = o + (hit.t * 1.0001f + 1e-5f) * dir;
+    }
+    return crossings % 2 == 1;
+}
+
+}  // namespace
+
+TEST_CASE("diffraction: each vertex passes on int g + (1 - D) rho of the light it intercepts",
+          "[stat][render][diffraction]") {
+    // A white furnace (background radiance 1, no lights), one bounce: a ray
+    // that hits a thin diffracting plate near its straight edge returns, in
+    // expectation, the lobe's true diffracted fraction int g (quadrature of
+    // eval, independent of the sampler, the exit points and the lobe choice)
+    // plus the shader's share (1 - D) rho (a Lambert plate of albedo rho sees
+    // radiance 1 everywhere).
+    const double wavelength = 0.01, sigma = 25 * wavelength;  // m
+    for (const float rho : {0.0f, 0.5f, 1.0f}) {
+        test::SceneBuilder b;
+        const int plate = b.material(make_lambert(Spectrum(rho)));
+        b.set_diffraction(plate);
+        b.data().materials[static_cast<std::size_t>(plate)].reflectance_hint = rho;
+        b.box_solid(vec3(-2, -2, -1e-4f), vec3(0, 2, 0), plate);  // its edge: x = 0
+        b.data().background = Spectrum(1.0f);
+        b.data().defaults.diffraction.wavelength_m = wavelength;
+        const auto scene = b.build();
+        const detail::SceneData& sd = scene->data();
+        const DiffractionConfig config = resolve_diffraction(sd.defaults.diffraction);
+        IntegratorSettings settings;
+        settings.max_depth = 1;
+        settings.diffraction = &config;
+
+        for (const double x : {-0.05, -0.2, -0.45}) {
+            const vec3 o(static_cast<float>(x), 0.1f, -10.0f), d(0, 0, 1);
+            diffraction::Lobe lobe;
+            DiffractionCounters dc;
+            REQUIRE(build_lobe(*sd.footprint, config, glm::dvec3(o.x, o.y, -1e-4), glm::dvec3(d),
+                               lobe, dc));
+            const double k = lobe.aperture().k;
+            const double integral_g =
+                test::integrate_disk([&](const glm::dvec2& xi) { return lobe.eval(xi); }, 1.0,
+                                     1.0 / (k * sigma), 60, 64, 1e-10, 6);
+            const double dr = std::clamp(lobe.diffracted_ratio(), 0.0, 1.0);
+            const double expected = integral_g + (1.0 - dr) * static_cast<double>(rho);
+
+            RunningStats s;
+            RayCounters rays;
+            for (int i = 0; i < 20000; ++i) {
+                Rng rng = Rng::for_sample(7, static_cast<std::uint64_t>(x * -1000), i);
+                s.add(static_cast<double>(trace_path(sd, settings, o, d, rng, rays, &dc).y));
+            }
+            INFO("rho " << rho << " x " << x << ": mean " << s.mean() << " +- " << s.std_error()
+                        << ", expected int g " << integral_g << " + (1 - D) rho, D " << dr
+                        << ", no exit " << dc.no_exit);
+            CHECK(std::abs(s.mean() - expected) < 4.0 * s.std_error() + 1e-3 * expected);
+            CHECK(s.std_error() < 0.02 * expected);  // power: 2 % of the value
+            // The vertex creates no energy: its albedo is at most 1.
+            CHECK(expected <= 1.0);
+            CHECK(dc.no_exit == 0);
+        }
+    }
+}
+
+namespace {
+
+struct ExitCounts {
+    int lobes = 0, exits = 0, inside = 0, missing = 0;
+};
+
+// Beams from random points outside the solids in random directions, at
+// their first hit; 8 exit points per lobe, each tested for being inside
+// any solid (ray parity through the real BVH).
+ExitCounts sample_exit_points(const detail::SceneData& sd, int rays) {
+    DiffractionParameters params;
+    params.wavelength_m = kRadioWavelength;
+    const DiffractionConfig config = resolve_diffraction(params);
+    Rng rng = Rng::for_sample(11, 0, 0);
+    DiffractionCounters dc;
+    ExitCounts n;
+    for (int i = 0; i < rays; ++i) {
+        const vec3 o(-50 + 100 * rng.uniform(), -10 + 50 * rng.uniform(),
+                     -50 + 100 * rng.uniform());
+        const vec3 d = square_to_uniform_sphere(vec2(rng.uniform(), rng.uniform()));
+        if (inside_closed_geometry(sd, glm::dvec3(o)))
+            continue;
+        const RayHit hit = sd.bvh.intersect(o, d);
+        if (!hit.valid())
+            continue;
+        diffraction::Lobe lobe;
+        if (!build_lobe(*sd.footprint, config, glm::dvec3(o + hit.t * d), glm::dvec3(d), lobe, dc))
+            continue;
+        ++n.lobes;
+        for (int j = 0; j < 8; ++j) {
+            const auto x = lobe.sample_exit_point(rng.uniform(), {rng.uniform(), rng.uniform()});
+            if (!x) {
+                ++n.missing;
+                continue;
+            }
+            ++n.exits;
+            if (inside_closed_geometry(sd, *x)) {
+                ++n.inside;
+                INFO("exit point " << x->x << " " << x->y << " " << x->z << " is inside");
+                CHECK(false);
+            }
+        }
+    }
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("diffraction: no diffracted ray starts inside geometry", "[render][diffraction]") {
+    SECTION("a lone solid: every lobe has an exit point") {
+        test::SceneBuilder b;
+        const int m = b.material(make_lambert(Spectrum(0.5f)));
+        b.set_diffraction(m);
+        b.box_solid(vec3(-10, 0, -5), vec3(10, 15, 5), m);
+        const auto scene = b.build();
+        const ExitCounts n = sample_exit_points(scene->data(), 8000);
+        INFO("lobes " << n.lobes << ", exit points " << n.exits << ", none found " << n.missing);
+        CHECK(n.lobes > 150);
+        CHECK(n.inside == 0);
+        CHECK(n.missing == 0);
+    }
+    SECTION("solids side by side: one's outline can hide behind another") {
+        test::SceneBuilder b;
+        const int m = b.material(make_lambert(Spectrum(0.5f)));
+        b.set_diffraction(m);
+        b.box_solid(vec3(-10, 0, -5), vec3(10, 15, 5), m);
+        b.box_solid(vec3(12, 0, -3), vec3(18, 25, 3), m);  // a tower 2 m beside it
+        // A block above the roof (not touching it: the parity test cannot
+        // count crossings through coincident faces).
+        b.box_solid(vec3(-3, 15.5f, -2), vec3(3, 18, 2), m);
+        b.box_solid(vec3(-4, -4, -4), vec3(4, 4, 4), m);
+        // Rotate the last box about a generic axis and move it off to the side.
+        const glm::mat3 r = glm::mat3(glm::rotate(glm::mat4(1.0f), 0.7f, glm::vec3(0.3f, 1, 0.2f)));
+        for (vec3& p : b.data().meshes.back().positions)
+            p = r * p + vec3(-25, 8, 10);
+        const auto scene = b.build();
+        const ExitCounts n = sample_exit_points(scene->data(), 20000);
+        INFO("lobes " << n.lobes << ", exit points " << n.exits << ", none found " << n.missing);
+        CHECK(n.lobes > 500);
+        CHECK(n.inside == 0);
+        // Measured 5.8 % (docs/DIFFRACTION.md): draws on edges hidden behind
+        // another solid's projection are redrawn, up to 64 times.
+        CHECK(n.missing < 0.1 * (n.exits + n.missing));
+    }
+}
+
+TEST_CASE("diffraction: footprints without edges render identically with and without it",
+          "[render][diffraction]") {
+    // A 100 m diffracting floor seen in its middle at 500 nm (R_f = 37.5 um):
+    // every footprint query finds no candidate edge, uses no random number,
+    // and the image is bit-identical to the one rendered with diffraction off.
+    test::SceneBuilder b;
+    const int floor = b.material(make_lambert(Spectrum(0.6f)));
+    b.set_diffraction(floor);
+    b.quad(vec3(-50, 0, -50), vec3(0, 0, 100), vec3(100, 0, 0), floor);  // normal +y
+    b.point_light(vec3(0.5f, 3, 0.2f), Spectrum(5.0f));
+    b.perspective_camera(vec3(0, 2, 2), vec3(0, -1, -1), vec3(0, 1, 0), 0.8f);
+    b.data().defaults.diffraction.wavelength_m = 500e-9;
+    const auto scene = b.build();
+    RenderSettings s;
+    s.spp = 8;
+    s.width = s.height = 24;
+    s.max_depth = 4;
+    RenderStats on_stats;
+    const Image on = render(*scene, s, &on_stats);
+    s.no_diffraction = true;
+    RenderStats off_stats;
+    const Image off = render(*scene, s, &off_stats);
+    CHECK(on_stats.diffraction);
+    CHECK_FALSE(off_stats.diffraction);
+    CHECK(on_stats.diffraction_stats.footprint_queries > 1000);
+    CHECK(on_stats.diffraction_stats.footprint_skips ==
+          on_stats.diffraction_stats.footprint_queries);
+    CHECK(on_stats.diffraction_stats.lobes == 0);
+    CHECK(on.pixels == off.pixels);
+}
+
+TEST_CASE("diffraction: a scene without diffracting materials runs the plain path tracer",
+          "[render][diffraction]") {
+    test::SceneBuilder b;
+    const int white = b.material(make_lambert(Spectrum(0.7f)));
+    const int light = b.material(make_lambert(Spectrum(0.0f)), Spectrum(5.0f));
+    b.box_inward(vec3(-1, 0, -1), vec3(1, 2, 1), white);
+    b.quad(vec3(-0.3f, 1.99f, -0.3f), vec3(0.6f, 0, 0), vec3(0, 0, 0.6f), light);
+    b.perspective_camera(vec3(0, 1, 0.95f), vec3(0, -0.1f, -1), vec3(0, 1, 0), 1.2f);
+    const auto scene = b.build();
+    CHECK(scene->data().footprint == nullptr);
+    RenderSettings s;
+    s.spp = 4;
+    s.width = s.height = 16;
+    RenderStats stats;
+    const Image with_flag_default = render(*scene, s, &stats);
+    CHECK_FALSE(stats.diffraction);
+    CHECK(stats.diffraction_stats.footprint_queries == 0);
+    s.no_diffraction = true;
+    s.diffraction.wavelength_m = 1e-3;  // parameters of a render that has nothing to diffract
+    CHECK(render(*scene, s).pixels == with_flag_default.pixels);
+}
+
+TEST_CASE("radio: diffraction fills the shadow behind a building", "[render][diffraction]") {
+    const int cells = 16;
+    const auto scene = radio_scene(cells, false);
+    RenderSettings s;
+    s.irradiance_plane = "map";
+    s.spp = 512;
+    s.max_depth = 3;
+    RenderStats on_stats;
+    const Image on = render(*scene, s, &on_stats);
+    s.no_diffraction = true;
+    const Image off = render(*scene, s);
+    REQUIRE(on.channels() == 1);
+    REQUIRE(on.width == cells);
+    // The geometric shadow at 1.5 m height: the transmitter (0, 10, -40)
+    // is below the roof, so the shadow is bounded by the lines through the
+    // building's front corners (+-10, -5): |x| < 10 (z + 40) / 35.
+    int shadow_cells = 0, filled = 0;
+    for (int y = 0; y < cells; ++y)
+        for (int x = 0; x < cells; ++x) {
+            const double cx = -20 + 40 * (x + 0.5) / cells, cz = 6 + 40 * (y + 0.5) / cells;
+            if (std::abs(cx) > 10 * (cz + 40) / 35 - 2.5)  // at least one cell inside
+                continue;
+            ++shadow_cells;
+            CHECK(off.at(x, y, 0) == 0.0f);
+            filled += on.at(x, y, 0) > 0.0f ? 1 : 0;
+            // Weaker than free space (1 / r^2 at r >= 46 m) by at least 10 dB.
+            CHECK(on.at(x, y, 0) < 0.1f / (46.0f * 46.0f));
+        }
+    const auto& d = on_stats.diffraction_stats;
+    INFO("shadow cells " << shadow_cells << ", filled " << filled << "; lobes " << d.lobes
+                         << ", edges per lobe " << double(d.lobe_edges) / double(d.lobes)
+                         << ", no exit point " << d.no_exit_point);
+    CHECK(shadow_cells > 100);
+    CHECK(filled > 0.8 * shadow_cells);
+    CHECK(d.no_exit_point < 0.03 * d.diffracted);
+}
+
+TEST_CASE("diffraction: at one vertex, NEE through the lobe, lobe sampling and MIS agree",
+          "[stat][render][diffraction]") {
+    // A fixed ray hits a thin diffracting plate 0.2 m inside its straight
+    // edge (x = 0) at 3.5 GHz; an emitter beyond the plate, off the ray's
+    // straight continuation by a few lobe widths, is lit only through the
+    // lobe. The three strategies estimate the same light; each pair of
+    // means is t-tested (Welch), Sidak-corrected over all comparisons.
+    struct Placement {
+        const char* name;
+        vec3 corner, u, v;  // the emitter, facing -z (towards the plate)
+    };
+    const Placement placements[] = {
+        {"beyond the edge, 1.5 deg", vec3(0.3f, -0.4f, 20), vec3(0, 0.8f, 0), vec3(0.4f, 0, 0)},
+        {"beyond the edge, 6 deg", vec3(1.9f, -0.6f, 20), vec3(0, 1.2f, 0), vec3(0.8f, 0, 0)},
+        {"behind the plate, -3 deg", vec3(-1.3f, -0.4f, 20), vec3(0, 0.8f, 0), vec3(0.5f, 0, 0)},
+    };
+    const int samples = 20000;
+    const double threshold = sidak_threshold(0.01, 3 * 3);
+    for (const Placement& pl : placements) {
+        test::SceneBuilder b;
+        const int plate = b.material(make_lambert(Spectrum(0.3f)));
+        b.set_diffraction(plate);
+        b.box_solid(vec3(-4, -4, -0.01f), vec3(0, 4, 0), plate);
+        const int emitter = b.material(make_lambert(Spectrum(0.0f)), Spectrum(1.0f));
+        b.quad(pl.corner, pl.u, pl.v, emitter);
+        b.data().defaults.diffraction.wavelength_m = kRadioWavelength;
+        const auto scene = b.build();
+        const DiffractionConfig config = resolve_diffraction(scene->data().defaults.diffraction);
+        RunningStats stats[3];
+        const Strategy strategies[3] = {Strategy::Mis, Strategy::LightOnly, Strategy::BsdfOnly};
+        for (int k = 0; k < 3; ++k) {
+            IntegratorSettings settings;
+            settings.max_depth = 1;
+            settings.strategy = strategies[k];
+            settings.diffraction = &config;
+            RayCounters rays;
+            DiffractionCounters dc;
+            for (int i = 0; i < samples; ++i) {
+                Rng rng = Rng::for_sample(5 + k, 0, static_cast<std::uint64_t>(i));
+                stats[k].add(
+                    static_cast<double>(trace_path(scene->data(), settings, vec3(-0.2f, 0.1f, -30),
+                                                   vec3(0, 0, 1), rng, rays, &dc)
+                                            .y));
+            }
+            CHECK(dc.lobes == static_cast<std::uint64_t>(samples));
+        }
+        const char* names[3] = {"MIS", "NEE", "lobe sampling"};
+        for (int a = 0; a < 3; ++a)
+            for (int c = a + 1; c < 3; ++c) {
+                const TTestResult t = welch_t_test(stats[a], stats[c]);
+                INFO(pl.name << ": " << names[a] << " " << stats[a].mean() << " +- "
+                             << stats[a].std_error() << ", " << names[c] << " " << stats[c].mean()
+                             << " +- " << stats[c].std_error() << ", p = " << t.p_value);
+                CHECK(t.p_value > threshold);
+            }
+        // Power. MIS and NEE see the light to 8 % or better. Lobe sampling alone is
+        // weak away from the lobe's core (measured 6 % at 1.5 deg, 20 % at
+        // -3 deg, 38 % at 6 deg with 20000 samples: docs/DIFFRACTION.md);
+        // its mean is still in the t-tests.
+        // 8 % resolves a 25 % bias at 3 standard errors.
+        for (int k = 0; k < 2; ++k) {
+            CHECK(stats[k].mean() > 0.0);
+            CHECK(stats[k].std_error() < 0.08 * stats[k].mean());
+        }
+        CHECK(stats[2].mean() > 0.0);
+        // MIS is never much worse than the better of the two.
+        CHECK(stats[0].std_error() < 1.5 * std::min(stats[1].std_error(), stats[2].std_error()));
+    }
+}
+
+TEST_CASE("radio: MIS and lobe sampling agree per region behind a long wall",
+          "[stat][render][diffraction]") {
+    // A 60 m wall 10 m high, a 60 m x 4 m emitter 20 m in front of it that
+    // the plane behind it cannot see: all its light there is diffracted over
+    // the wall's top edge. NEE alone is heavy-tailed here (the lobe is about
+    // 1 / (k sigma) = 0.006 rad wide along the edge, a small target for area
+    // sampling of a 60 m emitter: docs/DIFFRACTION.md), so the render-level
+    // check is MIS against lobe and BSDF sampling only; the vertex-level
+    // test above covers NEE. Paired per cell as in strategies_test.
+    test::SceneBuilder b;
+    const int wall = b.material(make_lambert(Spectrum(0.2f)));
+    b.set_diffraction(wall);
+    b.box_solid(vec3(-30, 0, -0.5f), vec3(30, 10, 0.5f), wall);
+    const int emitter = b.material(make_lambert(Spectrum(0.0f)), Spectrum(1.0f));
+    b.quad(vec3(-30, 2, -20), vec3(60, 0, 0), vec3(0, 4, 0), emitter);  // normal +z
+    IrradiancePlaneDesc plane;
+    plane.name = "map";
+    plane.center = {0, 1.5, 12};
+    plane.normal = {0, 1, 0};
+    plane.up = {0, 0, -1};
+    plane.size = {20, 20};
+    const int cells = 8, rows = 2;  // regions: pairs of rows (the wall is long in x)
+    plane.cells = {cells, cells};
+    b.data().irradiance_planes.push_back(plane);
+    b.data().defaults.diffraction.wavelength_m = kRadioWavelength;
+    const auto scene = b.build();
+    auto render_with = [&](Strategy strategy, std::uint64_t seed, bool diffraction) {
+        RenderSettings s;
+        s.irradiance_plane = "map";
+        s.spp = 2048;
+        s.max_depth = 2;
+        s.strategy = strategy;
+        s.seed = seed;
+        s.no_diffraction = !diffraction;
+        return render(*scene, s);
+    };
+    const Image mis = render_with(Strategy::Mis, 1, true);
+    const Image sampled = render_with(Strategy::BsdfOnly, 2, true);
+    const Image plain = render_with(Strategy::Mis, 3, false);
+    const int regions = cells / rows;
+    const double threshold = sidak_threshold(0.01, regions);
+    for (int ry = 0; ry < regions; ++ry) {
+        const int y0 = ry * rows;
+        const RunningStats level = test::region_stats(mis, 0, y0, cells, y0 + rows, 0);
+        RunningStats diff;
+        for (int y = y0; y < y0 + rows; ++y)
+            for (int x = 0; x < cells; ++x) {
+                diff.add(static_cast<double>(mis.at(x, y, 0)) -
+                         static_cast<double>(sampled.at(x, y, 0)));
+                CHECK(plain.at(x, y, 0) == 0.0f);  // the geometric shadow
+            }
+        const TTestResult t = t_test(diff, 0.0);
+        INFO("rows " << y0 << "-" << y0 + rows - 1 << ": MIS mean " << level.mean()
+                     << ", lobe sampling differs by " << diff.mean() << " +- " << diff.std_error()
+                     << ", p = " << t.p_value);
+        CHECK(t.p_value > threshold);
+        CHECK(level.mean() > 0.0);
+        // Power: a 60 % bias (double counting would be 100 %) is 3 errors.
+        CHECK(diff.std_error() < 0.2 * level.mean());
+    }
+}
