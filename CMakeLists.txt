@@ -161,6 +161,8 @@ if(FSDIFF_BUILD_TESTS)
       tests/render/point_light_plane_test.cpp
       tests/render/strategies_test.cpp
       tests/render/diffraction_render_test.cpp
+      tests/render/light_tracing_test.cpp
+      tests/render/slit_test.cpp
   )
   target_link_libraries(fsdiff_tests PRIVATE fsdiff_core Catch2::Catch2)
   target_compile_definitions(fsdiff_tests PRIVATE

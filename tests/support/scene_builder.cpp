@@ -52,6 +52,46 @@ void SceneBuilder::box_solid(const vec3& lo, const vec3& hi, int material) {
     data_->meshes.push_back(std::move(mesh));
 }
 
+void SceneBuilder::slab_solid(const std::vector<float>& xs, const std::vector<float>& ys, float z0,
+                              float z1, int material) {
+    Mesh mesh;
+    mesh.name = "slab" + std::to_string(data_->meshes.size());
+    const auto nx = static_cast<unsigned>(xs.size()), ny = static_cast<unsigned>(ys.size());
+    // Vertex (i, j, layer): layer 0 at z0, 1 at z1; the border of both
+    // layers is shared by the sides, so the mesh is closed once welded.
+    const auto vertex = [&](unsigned i, unsigned j, unsigned layer) {
+        return (layer * ny + j) * nx + i;
+    };
+    for (unsigned layer = 0; layer < 2; ++layer)
+        for (unsigned j = 0; j < ny; ++j)
+            for (unsigned i = 0; i < nx; ++i)
+                mesh.positions.emplace_back(xs[i], ys[j], layer == 0 ? z0 : z1);
+    const auto quad = [&](unsigned a, unsigned b, unsigned c, unsigned d) {  // CCW from outside
+        mesh.triangles.emplace_back(a, b, c);
+        mesh.triangles.emplace_back(a, c, d);
+    };
+    for (unsigned j = 0; j + 1 < ny; ++j)
+        for (unsigned i = 0; i + 1 < nx; ++i) {
+            // z0 face, normal -z; z1 face, normal +z.
+            quad(vertex(i, j, 0), vertex(i, j + 1, 0), vertex(i + 1, j + 1, 0),
+                 vertex(i + 1, j, 0));
+            quad(vertex(i, j, 1), vertex(i + 1, j, 1), vertex(i + 1, j + 1, 1),
+                 vertex(i, j + 1, 1));
+        }
+    for (unsigned i = 0; i + 1 < nx; ++i) {
+        quad(vertex(i, 0, 0), vertex(i + 1, 0, 0), vertex(i + 1, 0, 1), vertex(i, 0, 1));  // -y
+        quad(vertex(i, ny - 1, 0), vertex(i, ny - 1, 1), vertex(i + 1, ny - 1, 1),
+             vertex(i + 1, ny - 1, 0));  // +y
+    }
+    for (unsigned j = 0; j + 1 < ny; ++j) {
+        quad(vertex(0, j, 0), vertex(0, j, 1), vertex(0, j + 1, 1), vertex(0, j + 1, 0));  // -x
+        quad(vertex(nx - 1, j, 0), vertex(nx - 1, j + 1, 0), vertex(nx - 1, j + 1, 1),
+             vertex(nx - 1, j, 1));  // +x
+    }
+    mesh.material = material;
+    data_->meshes.push_back(std::move(mesh));
+}
+
 void SceneBuilder::set_diffraction(int material, bool on) {
     data_->materials.at(static_cast<std::size_t>(material)).diffraction = on;
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "fsdiff/scene.h"
 #include "render/scene_data.h"
@@ -23,6 +24,12 @@ class SceneBuilder {
     /// A closed axis-aligned box, one welded mesh of 12 triangles, faces
     /// pointing outwards (a solid obstacle: a building, a screen).
     void box_solid(const vec3& lo, const vec3& hi, int material);
+    /// A closed slab [xs.front, xs.back] x [ys.front, ys.back] x [z0, z1]:
+    /// one welded mesh, faces outwards, its two large faces cut into the
+    /// grid of the (increasing) coordinates xs and ys and its sides cut to
+    /// match (so that the footprint of a lobe holds small triangles).
+    void slab_solid(const std::vector<float>& xs, const std::vector<float>& ys, float z0, float z1,
+                    int material);
     /// The material's diffraction switch (extras.fsdiff.diffraction).
     void set_diffraction(int material, bool on = true);
     void point_light(const vec3& position, const Spectrum& intensity);
