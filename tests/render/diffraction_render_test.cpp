@@ -39,14 +39,7 @@ std::shared_ptr<Scene> radio_scene(int cells, bool area_light) {
     } else {
         b.point_light(vec3(0, 10, -40), Spectrum(1.0f));
     }
-    IrradiancePlaneDesc plane;
-    plane.name = "map";
-    plane.center = {0, 1.5, 26};
-    plane.normal = {0, 1, 0};
-    plane.up = {0, 0, -1};
-    plane.size = {40, 40};
-    plane.cells = {cells, cells};
-    b.data().irradiance_planes.push_back(plane);
+    b.irradiance_plane("map", {0, 1.5, 26}, {0, 1, 0}, {0, 0, -1}, {40, 40}, {cells, cells});
     b.data().defaults.diffraction.wavelength_m = kRadioWavelength;
     return b.build();
 }
@@ -386,15 +379,8 @@ TEST_CASE("radio: MIS and lobe sampling agree per region behind a long wall",
     b.box_solid(vec3(-30, 0, -0.5f), vec3(30, 10, 0.5f), wall);
     const int emitter = b.material(make_lambert(Spectrum(0.0f)), Spectrum(1.0f));
     b.quad(vec3(-30, 2, -20), vec3(60, 0, 0), vec3(0, 4, 0), emitter);  // normal +z
-    IrradiancePlaneDesc plane;
-    plane.name = "map";
-    plane.center = {0, 1.5, 12};
-    plane.normal = {0, 1, 0};
-    plane.up = {0, 0, -1};
-    plane.size = {20, 20};
     const int cells = 8, rows = 2;  // regions: pairs of rows (the wall is long in x)
-    plane.cells = {cells, cells};
-    b.data().irradiance_planes.push_back(plane);
+    b.irradiance_plane("map", {0, 1.5, 12}, {0, 1, 0}, {0, 0, -1}, {20, 20}, {cells, cells});
     b.data().defaults.diffraction.wavelength_m = kRadioWavelength;
     const auto scene = b.build();
     auto render_with = [&](Strategy strategy, std::uint64_t seed, bool diffraction) {

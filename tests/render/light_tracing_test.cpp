@@ -24,16 +24,10 @@ std::shared_ptr<Scene> lit_plane_scene(bool hemisphere, bool light_tracing) {
     b.point_light(vec3(0.2f, 3, 0.1f), Spectrum(4.0f));
     b.data().lights.push_back(make_spot_light(vec3(-1, 2.5f, 0), glm::normalize(vec3(0.3f, -1, 0)),
                                               Spectrum(6.0f), 0.3f, 0.5f));
-    IrradiancePlaneDesc plane;
-    plane.name = "floor";
-    plane.center = {0, 0, 0};
-    plane.normal = {0, 1, 0};
-    plane.up = {0, 0, -1};
-    plane.size = {4, 4};
-    plane.cells = {16, 16};
+    IrradiancePlaneDesc& plane =
+        b.irradiance_plane("floor", {0, 0, 0}, {0, 1, 0}, {0, 0, -1}, {4, 4}, {16, 16});
     plane.hemisphere = hemisphere;
     plane.light_tracing = light_tracing;
-    b.data().irradiance_planes.push_back(plane);
     return b.build();
 }
 

@@ -76,17 +76,12 @@ TEST_CASE("slit: far-field fringe minima at sin(theta) = m lambda / w",
     const float cone = static_cast<float>(std::atan(kBeamRadius / 100.0));
     b.data().lights.push_back(
         make_spot_light(vec3(0, 0, -100), vec3(0, 0, 1), Spectrum(1.0f), cone, cone));
-    IrradiancePlaneDesc plane;
-    plane.name = "far";
-    plane.center = {0, 0, kDistance};
-    plane.normal = {0, 0, -1};
-    plane.up = {0, 1, 0};
     const double half_width = kDistance * std::tan(kMaxAngle);
-    plane.size = {2 * half_width, 12};  // 12 m: the whole beam along the slit
-    plane.cells = {kCells, 1};
+    // 12 m along the slit: the whole beam in that direction.
+    IrradiancePlaneDesc& plane = b.irradiance_plane("far", {0, 0, kDistance}, {0, 0, -1}, {0, 1, 0},
+                                                    {2 * half_width, 12}, {kCells, 1});
     plane.hemisphere = true;
     plane.light_tracing = true;
-    b.data().irradiance_planes.push_back(plane);
     b.data().defaults.diffraction.wavelength_m = kLambda;
     // The settings at which the lobe is within 5 % of the exact integral
     // for a slit (docs/DIFFRACTION.md): R_f = 4 sigma, edges <= sigma / 2.

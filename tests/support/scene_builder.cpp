@@ -92,6 +92,21 @@ void SceneBuilder::slab_solid(const std::vector<float>& xs, const std::vector<fl
     data_->meshes.push_back(std::move(mesh));
 }
 
+IrradiancePlaneDesc& SceneBuilder::irradiance_plane(const std::string& name,
+                                                    const glm::dvec3& center,
+                                                    const glm::dvec3& normal, const glm::dvec3& up,
+                                                    glm::dvec2 size, glm::ivec2 cells) {
+    IrradiancePlaneDesc plane;
+    plane.name = name;
+    plane.center = {center.x, center.y, center.z};
+    plane.normal = {normal.x, normal.y, normal.z};
+    plane.up = {up.x, up.y, up.z};
+    plane.size = {size.x, size.y};
+    plane.cells = {cells.x, cells.y};
+    data_->irradiance_planes.push_back(plane);
+    return data_->irradiance_planes.back();
+}
+
 void SceneBuilder::set_diffraction(int material, bool on) {
     data_->materials.at(static_cast<std::size_t>(material)).diffraction = on;
 }

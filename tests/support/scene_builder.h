@@ -30,6 +30,10 @@ class SceneBuilder {
     /// match (so that the footprint of a lobe holds small triangles).
     void slab_solid(const std::vector<float>& xs, const std::vector<float>& ys, float z0, float z1,
                     int material);
+    /// An irradiance plane (fsdiff/scene.h IrradiancePlaneDesc).
+    IrradiancePlaneDesc& irradiance_plane(const std::string& name, const glm::dvec3& center,
+                                          const glm::dvec3& normal, const glm::dvec3& up,
+                                          glm::dvec2 size, glm::ivec2 cells);
     /// The material's diffraction switch (extras.fsdiff.diffraction).
     void set_diffraction(int material, bool on = true);
     void point_light(const vec3& position, const Spectrum& intensity);
