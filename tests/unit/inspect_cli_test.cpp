@@ -212,7 +212,7 @@ TEST_CASE("inspect: a diffracting box at 3.5 GHz", "[inspect][cli]") {
     // a pixel subtends 0.8 / 480 rad.
     const double width = 0.65 * lambda / 1.0;
     const double pixel = 0.8 / 480;
-    char expected[256];
+    char expected[512];
     std::snprintf(expected, sizeof expected,
                   "visibility of camera 'cam': pixel %.4g rad; lobe width %.4g rad = %.3g pixels: "
                   "visible",
@@ -220,8 +220,9 @@ TEST_CASE("inspect: a diffracting box at 3.5 GHz", "[inspect][cli]") {
     CHECK(line_starting(r.output, "visibility of camera 'cam': ").rfind(expected, 0) == 0);
     std::snprintf(expected, sizeof expected,
                   "visibility of irradiance plane 'map': cell 5 m at 10 m from the diffracting "
-                  "geometry = 0.5 rad; lobe width %.4g rad is 1/%.3g of a cell: diffraction "
-                  "changes nothing visible here; consider --no-diffraction",
+                  "geometry = 0.5 rad; lobe width %.4g rad is 1/%.3g of a cell: the lobe's peak "
+                  "is not resolved, but diffraction still carries power into geometric shadows "
+                  "(keep it for shadowed cells)",
                   width, 0.5 / width);
     CHECK(line_starting(r.output, "visibility of irradiance plane 'map': ").rfind(expected, 0) ==
           0);
