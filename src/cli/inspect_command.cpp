@@ -329,13 +329,14 @@ std::string verdict(double width, double resolution, const std::string& unit) {
         return "lobe width " + num(width) + " rad = " + n + " " + unit + (n == "1" ? "" : "s") +
                ": visible";
     }
-    const std::string head = "lobe width " + num(width) + " rad is 1/" + num(1.0 / ratio, 3) +
-                             " of a " + unit + ": ";
+    const std::string head =
+        "lobe width " + num(width) + " rad is 1/" + num(1.0 / ratio, 3) + " of a " + unit + ": ";
     // A map in dB shows the lobe's faint tails in geometric shadows, which
     // the width of its peak says nothing about.
     if (unit == "cell")
-        return head + "the lobe's peak is not resolved, but diffraction still carries power "
-                      "into geometric shadows (keep it for shadowed cells)";
+        return head +
+               "the lobe's peak is not resolved, but diffraction still carries power "
+               "into geometric shadows (keep it for shadowed cells)";
     return head + "diffraction changes nothing visible here; consider --no-diffraction";
 }
 

@@ -123,10 +123,15 @@ int run_render(const RenderOptions& o, const std::atomic<bool>& cancel) {
     if (o.wavelength)
         settings.diffraction.wavelength_m =
             parse_positive_number("--wavelength", *o.wavelength, "m");
-    if (o.frequency)
-        settings.diffraction.wavelength_m =
-            DiffractionParameters::kSpeedOfLight /
-            parse_positive_number("--frequency", *o.frequency, "Hz");
+    if (o.frequency) {
+        const double f = parse_positive_number("--frequency", *o.frequency, "Hz");
+        // The wavelength's bound (1e6 m) as a frequency.
+        if (!(f >= DiffractionParameters::kSpeedOfLight / 1e6))
+            usage_error("--frequency",
+                        "a frequency of at least 299.792458 Hz (wavelength <= 1e6 m)",
+                        *o.frequency);
+        settings.diffraction.wavelength_m = DiffractionParameters::kSpeedOfLight / f;
+    }
     if (o.sigma_wavelengths)
         settings.diffraction.sigma_wavelengths =
             parse_positive_number("--sigma-wavelengths", *o.sigma_wavelengths, "wavelengths");

@@ -184,6 +184,7 @@ constexpr int kExitAttempts = 64;
 std::optional<glm::dvec3> Lobe::sample_exit_point(double u_select, glm::dvec2 u) const {
     if (exit_cdf_.empty())
         return std::nullopt;
+
     for (int attempt = 0; attempt < kExitAttempts; ++attempt) {
         // Fresh numbers per attempt: the R2 sequence shifts u (deterministic).
         const double us = fract(u_select + 0.6180339887498949 * attempt);
@@ -198,9 +199,17 @@ std::optional<glm::dvec3> Lobe::sample_exit_point(double u_select, glm::dvec2 u)
         const double len = glm::length(e.e);
         const glm::dvec2 m_hat(e.e.y / len, -e.e.x / len);
         const double along = s0 + (s1 - s0) * uu.x;  // 0 at v - e/2, 1 at v + e/2
-        const glm::dvec2 q = a + along * e.e + (0.01 + 0.24 * uu.y) * len * m_hat;
+        // The renderer rounds the point to float: the push must also
+        // exceed that rounding (16 float ulps of the largest coordinate), or
+        // a point just outside the outline could land back on the obstacle.
+        const glm::dvec2 on_edge = a + along * e.e;
         // The depth of the edge at that point (linear along it, slope g on its face).
         const double z = e.z + (along - 0.5) * glm::dot(e.g, e.e);
+        const glm::dvec3 world = glm::abs(aperture_.p + on_edge.x * aperture_.t +
+                                          on_edge.y * aperture_.b + z * aperture_.d);
+        const double min_push = 16.0 * 0x1p-23 * (std::max({world.x, world.y, world.z}) + len);
+        const double push = std::max((0.01 + 0.24 * uu.y) * len, min_push);
+        const glm::dvec2 q = on_edge + push * m_hat;
         bool covered = false;
         for (const ProjectedTriangle& t : aperture_.triangles)
             if (inside_triangle(t, q)) {

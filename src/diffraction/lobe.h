@@ -80,11 +80,11 @@ class Lobe {
     /// on an outline (non-crease) edge piece chosen with probability
     /// P_j / sum P over those pieces, uniform along the part
     /// of the piece inside the footprint, pushed outward along m^ by 1 % to
-    /// 25 % of the piece's length, at the depth of the edge there (not R_f / 2
-    /// downstream of p, as the paper's code: a sloped edge can lie farther
-    /// downstream than that, and the ray would start behind it). Points
-    /// whose projection falls on the obstacle (a concave corner) are
-    /// redrawn (up to 64 times, with fresh numbers derived from u); empty if
+    /// 25 % of the piece's length (at least 16 float ulps of the point's
+    /// coordinates, so that rounding to float keeps it outside), at the depth of the edge there
+    /// (not R_f / 2 downstream of p, as the paper's code: a sloped edge can lie farther downstream
+    /// than that, and the ray would start behind it). Points whose projection falls on the obstacle
+    /// (a concave corner) are redrawn (up to 64 times, with fresh numbers derived from u); empty if
     /// none is found or the lobe is empty. The returned point's projection is
     /// outside every projected triangle of the aperture.
     std::optional<glm::dvec3> sample_exit_point(double u_select, glm::dvec2 u) const;

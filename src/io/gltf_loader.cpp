@@ -598,7 +598,9 @@ void Loader::visit_node(int node_index, const dmat4& parent, int depth) {
 void Loader::read_diffraction_parameters(ExtrasReader& extras) {
     DiffractionParameters& dp = data_->defaults.diffraction;
     const auto wavelength = extras.get_number("wavelength", 0.0, 1e6, true);
-    const auto frequency = extras.get_number("frequency", 0.0, 1e20, true);
+    // The wavelength's bound (1e6 m) as a frequency: c / 1e6 = 299.8 Hz.
+    const auto frequency =
+        extras.get_number("frequency", DiffractionParameters::kSpeedOfLight / 1e6, 1e20);
     if (wavelength && frequency)
         fail(extras.path(), "give wavelength or frequency, not both");
     if (wavelength)
@@ -640,6 +642,8 @@ void Loader::read_irradiance_plane(ExtrasReader r) {
     const glm::dvec3 u((*up)[0], (*up)[1], (*up)[2]);
     if (!(glm::length(n) > 0.0))
         fail(r.path() + ".normal", "expected a non-zero vector");
+    if (!(glm::length(u) > 0.0))
+        fail(r.path() + ".up", "expected a non-zero vector");
     if (!(glm::length(glm::cross(n, u)) > 1e-6 * glm::length(n) * glm::length(u)))
         fail(r.path() + ".up", "expected a vector not parallel to normal");
     for (const auto& other : data_->irradiance_planes)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "fsdiff/error.h"
@@ -16,10 +17,12 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 void require(bool ok, const char* name, const std::string& expected, double value) {
-    if (!ok)
-        throw Error(Error::Kind::Usage, std::string("diffraction parameter ") + name +
-                                            ": expected " + expected + ", got " +
-                                            std::to_string(value));
+    if (ok)
+        return;
+    char got[32];  // all digits: 1e-9 is not "0.000000"
+    std::snprintf(got, sizeof got, "%.17g", value);
+    throw Error(Error::Kind::Usage, std::string("diffraction parameter ") + name + ": expected " +
+                                        expected + ", got " + got);
 }
 
 }  // namespace

@@ -12,6 +12,11 @@
 // lands where the lobe sends it. Narrow beams through slits and radio
 // shadows converge this way (docs/DIFFRACTION.md).
 //
+// A diffracted ray restarts at its exit point, at the edge's depth, not
+// at the hit: a plane closer to an obstacle than the footprint's depth
+// (~R_f) can see the segment between the two twice or not at all. Keep
+// planes farther than R_f from diffracting geometry.
+//
 // Lights only: the background radiance is not traced from. Russian
 // roulette compares a ray's power with its power at the light.
 //

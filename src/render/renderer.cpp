@@ -263,7 +263,8 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
         // in chunks of a fixed size, each with its own random stream, summed
         // by a reduction whose tree depends only on the number of chunks:
         // the image is bit-identical for any thread count.
-        constexpr std::uint64_t kChunk = 4096;
+        // Small enough that Ctrl-C is seen within ~1 s at ~1 ms per lobe.
+        constexpr std::uint64_t kChunk = 1024;
         const std::uint64_t chunks = (samples_total + kChunk - 1) / kChunk;
         const std::size_t cell_count = static_cast<std::size_t>(width) * height;
         LightTracingBounds bounds;

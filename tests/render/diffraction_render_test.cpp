@@ -179,6 +179,55 @@ TEST_CASE("diffraction: no diffracted ray starts inside geometry", "[render][dif
         CHECK(n.inside == 0);
         CHECK(n.missing == 0);
     }
+    SECTION("at 550 nm, 10 m from the origin: exit points stay outside once rounded to float") {
+        // Pieces of sigma / 2 = 7 um pushed out by 1 % are 0.07 um, below
+        // half a float ulp at 10 m (0.5 um): the push must grow to keep the
+        // float point outside.
+        test::SceneBuilder b;
+        const int m = b.material(make_lambert(Spectrum(0.5f)));
+        b.set_diffraction(m);
+        const vec3 lo(9.5f, 9.5f, 9.5f), hi(10.5f, 10.5f, 10.5f);
+        b.box_solid(lo, hi, m);
+        const auto scene = b.build();
+        const detail::SceneData& sd = scene->data();
+        DiffractionParameters params;
+        params.wavelength_m = 550e-9;
+        const DiffractionConfig config = resolve_diffraction(params);
+        Rng rng = Rng::for_sample(12, 0, 0);
+        DiffractionCounters dc;
+        int lobes = 0, inside = 0;
+        for (int i = 0; i < 3000 && lobes < 300; ++i) {
+            // A target on the face z = hi within R_f of its edge y = hi, seen
+            // from a direction for which that edge is a silhouette (the face
+            // y = hi faces away).
+            const float r = static_cast<float>(config.footprint_radius());
+            const vec3 target(lo.x + (hi.x - lo.x) * rng.uniform(), hi.y - r * rng.uniform(), hi.z);
+            vec3 d = square_to_uniform_sphere(vec2(rng.uniform(), rng.uniform()));
+            d.y = std::abs(d.y);
+            d.z = -std::abs(d.z);
+            const vec3 o = target - 2.0f * d;
+            const RayHit hit = sd.bvh.intersect(o, d);
+            if (!hit.valid())
+                continue;
+            diffraction::Lobe lobe;
+            if (!build_lobe(*sd.footprint, config, glm::dvec3(o + hit.t * d), glm::dvec3(d), lobe,
+                            dc))
+                continue;
+            ++lobes;
+            for (int j = 0; j < 8; ++j) {
+                const auto x =
+                    lobe.sample_exit_point(rng.uniform(), {rng.uniform(), rng.uniform()});
+                if (!x)
+                    continue;
+                const vec3 xf(*x);  // as the renderer uses it
+                if (inside_closed_geometry(sd, glm::dvec3(xf)))
+                    ++inside;
+            }
+        }
+        INFO("lobes " << lobes);
+        CHECK(lobes >= 300);
+        CHECK(inside == 0);
+    }
     SECTION("solids side by side: one's outline can hide behind another") {
         test::SceneBuilder b;
         const int m = b.material(make_lambert(Spectrum(0.5f)));

@@ -118,6 +118,8 @@ TEST_CASE("settings: defaults when the scene says nothing", "[diffraction]") {
     DiffractionParameters bad;
     bad.wavelength_m = -1;
     CHECK_THROWS_WITH(resolve_diffraction(bad), Catch::Contains("wavelength"));
+    bad.wavelength_m = 1e-9 - 2e-9;  // all digits in the message, not "-0.000000"
+    CHECK_THROWS_WITH(resolve_diffraction(bad), Catch::Contains("got -1.0000000000000001e-09"));
     bad = {};
     bad.max_diffractions = -1;
     CHECK_THROWS_WITH(resolve_diffraction(bad), Catch::Contains("max_diffractions"));
@@ -141,6 +143,15 @@ TEST_CASE("settings: bad diffraction extras are one-line input errors", "[gltf][
          "scenes[0].extras.fsdiff: give wavelength or frequency, not both"},
         {"zero_wavelength", [](nlohmann::json& j) { scene_extras(j)["wavelength"] = 0; },
          "scenes[0].extras.fsdiff.wavelength: expected a number in (0, 1000000], got 0"},
+        {"frequency_too_low", [](nlohmann::json& j) { scene_extras(j)["frequency"] = 100; },
+         "scenes[0].extras.fsdiff.frequency: expected a number in [299.792458, 1e+20], got 100"},
+        {"plane_up_zero",
+         [](nlohmann::json& j) {
+             nlohmann::json p = a_plane();
+             p["up"] = {0, 0, 0};
+             scene_extras(j)["irradiance_planes"] = {p};
+         },
+         "irradiance_planes[0].up: expected a non-zero vector"},
         {"sigma_string", [](nlohmann::json& j) { scene_extras(j)["sigma_wavelengths"] = "25"; },
          "scenes[0].extras.fsdiff.sigma_wavelengths: expected a number"},
         {"sir", [](nlohmann::json& j) { scene_extras(j)["sir_candidates"] = 8; },
@@ -215,6 +226,7 @@ TEST_CASE("cli: render's diffraction and irradiance-plane flags", "[cli][diffrac
             {{"--wavelength", "1", "--frequency", "3e9"}, "give one of them"},
             {{"--wavelength", "-3"}, "--wavelength: expected a finite number > 0 (m), got '-3'"},
             {{"--frequency", "abc"}, "--frequency: expected a finite number > 0 (Hz)"},
+            {{"--frequency", "200"}, "--frequency: expected a frequency of at least 299.792458 Hz"},
             {{"--sigma-wavelengths", "0"}, "--sigma-wavelengths: expected a finite number > 0"},
             {{"--irradiance-plane", "nope"},
              "no irradiance plane named 'nope' (the scene has: map)"},
