@@ -1,5 +1,9 @@
 #include "render/light_tracer.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -8,6 +12,27 @@
 
 namespace fsdiff {
 
+namespace {
+
+// The sphere directional lights shoot at: it must hold the geometry and
+// the plane (a plane outside the geometry is still lit directly).
+struct LightTracingBounds {
+    vec3 center{0.0f};
+    float radius = 1.0f;  // m
+};
+
+LightTracingBounds bounds_of(const detail::SceneData& scene, const IrradiancePlane& plane) {
+    vec3 lo = scene.bounds_min, hi = scene.bounds_max;
+    const auto w = static_cast<float>(plane.columns()), h = static_cast<float>(plane.rows());
+    for (const vec2 r : {vec2(0.0f), vec2(w, 0.0f), vec2(0.0f, h), vec2(w, h)}) {
+        lo = glm::min(lo, plane.point(r));
+        hi = glm::max(hi, plane.point(r));
+    }
+    return {0.5f * (lo + hi), std::max(0.5f * glm::length(hi - lo), 1e-3f)};
+}
+
+// Traces one light ray and adds its crossings to `cells` (not yet divided
+// by the number of rays).
 void trace_light_ray(const detail::SceneData& scene, const IntegratorSettings& settings,
                      const IrradiancePlane& plane, const LightTracingBounds& bounds, Rng& rng,
                      RayCounters& counters, DiffractionCounters* diffraction_counters,
@@ -22,7 +47,8 @@ void trace_light_ray(const detail::SceneData& scene, const IntegratorSettings& s
         scene.lights[index]->sample_emission(u_position, u_direction, bounds.center, bounds.radius);
     if (is_black(e.power) || !(pmf > 0.0f))
         return;
-    Spectrum beta = e.power / pmf;
+    const Spectrum start = e.power / pmf;
+    Spectrum beta = start;
     vec3 o = e.o, d = e.d;
     const DiffractionConfig* diffraction = scene.footprint ? settings.diffraction : nullptr;
     int diffractions = 0;
@@ -82,12 +108,54 @@ void trace_light_ray(const detail::SceneData& scene, const IntegratorSettings& s
         if (depth + 1 >= settings.russian_roulette_depth) {
             // Relative to the ray's power at the light: the throughput here
             // is in watts, not a dimensionless factor.
-            const float q = std::min(0.95f, max_component(beta) / max_component(e.power / pmf));
+            const float q = std::min(0.95f, max_component(beta) / max_component(start));
             if (!(rng.uniform() < q))
                 break;
             beta /= q;
         }
     }
+}
+
+}  // namespace
+
+std::vector<double> trace_light_rays(
+    const detail::SceneData& scene, const IntegratorSettings& settings,
+    const IrradiancePlane& plane, std::uint64_t seed, std::uint64_t rays,
+    const std::function<bool()>& stop,
+    const std::function<void(std::uint64_t, const RayCounters&, const DiffractionCounters&)>&
+        chunk_done) {
+    // Small enough that a stop is seen within ~1 s at ~1 ms per lobe.
+    constexpr std::uint64_t kChunk = 1024;
+    const std::uint64_t chunks = (rays + kChunk - 1) / kChunk;
+    const std::size_t cell_count =
+        static_cast<std::size_t>(plane.columns()) * static_cast<std::size_t>(plane.rows());
+    const LightTracingBounds bounds = bounds_of(scene, plane);
+    std::vector<double> sums = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<std::uint64_t>(0, chunks, 1), std::vector<double>(cell_count, 0.0),
+        [&](const tbb::blocked_range<std::uint64_t>& range, std::vector<double> acc) {
+            for (std::uint64_t chunk = range.begin(); chunk != range.end(); ++chunk) {
+                if (stop())
+                    return acc;
+                RayCounters ray_counters;
+                DiffractionCounters diffraction_counters;
+                const std::uint64_t end = std::min(rays, (chunk + 1) * kChunk);
+                for (std::uint64_t i = chunk * kChunk; i < end; ++i) {
+                    Rng rng = Rng::for_sample(seed, i, 0);
+                    trace_light_ray(scene, settings, plane, bounds, rng, ray_counters,
+                                    &diffraction_counters, acc);
+                }
+                chunk_done(end - chunk * kChunk, ray_counters, diffraction_counters);
+            }
+            return acc;
+        },
+        [](std::vector<double> a, const std::vector<double>& b) {
+            for (std::size_t k = 0; k < a.size(); ++k)
+                a[k] += b[k];
+            return a;
+        });
+    for (double& v : sums)
+        v /= static_cast<double>(rays);
+    return sums;
 }
 
 }  // namespace fsdiff

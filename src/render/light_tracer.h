@@ -30,6 +30,8 @@
 // conductors; refraction into glass misses the radiance factor eta^2.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/rng.h"
@@ -39,18 +41,19 @@
 
 namespace fsdiff {
 
-/// The sphere directional lights shoot at: it must hold the geometry and
-/// the plane (a plane outside the geometry is still lit directly).
-struct LightTracingBounds {
-    vec3 center{0.0f};
-    float radius = 1.0f;  ///< m
-};
-
-/// Traces one light ray and adds its crossings to `cells` (row-major,
-/// columns x rows): summed over N rays and divided by N, W m^-2.
-void trace_light_ray(const detail::SceneData& scene, const IntegratorSettings& settings,
-                     const IrradiancePlane& plane, const LightTracingBounds& bounds, Rng& rng,
-                     RayCounters& counters, DiffractionCounters* diffraction_counters,
-                     std::vector<double>& cells);
+/// Traces `rays` light rays onto `plane` and returns each cell's estimate
+/// (row-major, columns x rows, W m^-2). Rays go in chunks of a fixed size,
+/// each ray with its own random stream (seed, ray index), summed by a
+/// reduction whose tree depends only on the number of chunks: the result
+/// is bit-identical for any thread count. Call inside the task arena that
+/// bounds the threads. `stop()` is polled before every chunk (true: return
+/// early, the result incomplete); `chunk_done(rays, ray counters,
+/// diffraction counters)` is called after each, from any worker thread.
+std::vector<double> trace_light_rays(
+    const detail::SceneData& scene, const IntegratorSettings& settings,
+    const IrradiancePlane& plane, std::uint64_t seed, std::uint64_t rays,
+    const std::function<bool()>& stop,
+    const std::function<void(std::uint64_t, const RayCounters&, const DiffractionCounters&)>&
+        chunk_done);
 
 }  // namespace fsdiff

@@ -8,7 +8,6 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
 
 #include <atomic>
@@ -259,62 +258,26 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
                 tbb::simple_partitioner());
         });
     } else {
-        // Light tracing (render/light_tracer.h): spp rays per cell in all,
-        // in chunks of a fixed size, each with its own random stream, summed
-        // by a reduction whose tree depends only on the number of chunks:
-        // the image is bit-identical for any thread count.
-        // Small enough that Ctrl-C is seen within ~1 s at ~1 ms per lobe.
-        constexpr std::uint64_t kChunk = 1024;
-        const std::uint64_t chunks = (samples_total + kChunk - 1) / kChunk;
-        const std::size_t cell_count = static_cast<std::size_t>(width) * height;
-        LightTracingBounds bounds;
-        {
-            vec3 lo = scene.bounds_min, hi = scene.bounds_max;
-            for (const vec2 r : {vec2(0.0f), vec2(static_cast<float>(width), 0.0f),
-                                 vec2(0.0f, static_cast<float>(height)),
-                                 vec2(static_cast<float>(width), static_cast<float>(height))}) {
-                lo = glm::min(lo, plane->point(r));
-                hi = glm::max(hi, plane->point(r));
-            }
-            bounds.center = 0.5f * (lo + hi);
-            bounds.radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
-        }
-        std::vector<double> sums;
+        std::vector<double> cells;
         arena.execute([&] {
-            sums = tbb::parallel_deterministic_reduce(
-                tbb::blocked_range<std::uint64_t>(0, chunks, 1),
-                std::vector<double>(cell_count, 0.0),
-                [&](const tbb::blocked_range<std::uint64_t>& range, std::vector<double> acc) {
-                    for (std::uint64_t chunk = range.begin(); chunk != range.end(); ++chunk) {
-                        if (stop_requested()) {
-                            cancelled = true;
-                            return acc;
-                        }
-                        TileCounters counters;
-                        const std::uint64_t end = std::min(samples_total, (chunk + 1) * kChunk);
-                        for (std::uint64_t i = chunk * kChunk; i < end; ++i) {
-                            Rng rng = Rng::for_sample(settings.seed, i, 0);
-                            trace_light_ray(scene, integrator, *plane, bounds, rng, counters.rays,
-                                            &counters.diffraction, acc);
-                        }
-                        camera_rays += counters.rays.camera;
-                        bounce_rays += counters.rays.bounce;
-                        std::lock_guard<std::mutex> lock(progress_mutex);
-                        counters.diffraction.add_to(diffraction_stats);
-                        if (control && control->progress)
-                            control->progress(samples_done += end - chunk * kChunk, samples_total);
-                    }
-                    return acc;
+            cells = trace_light_rays(
+                scene, integrator, *plane, settings.seed, samples_total,
+                [&] {
+                    if (stop_requested())
+                        cancelled = true;
+                    return cancelled.load();
                 },
-                [](std::vector<double> a, const std::vector<double>& b) {
-                    for (std::size_t k = 0; k < a.size(); ++k)
-                        a[k] += b[k];
-                    return a;
+                [&](std::uint64_t rays, const RayCounters& r, const DiffractionCounters& d) {
+                    camera_rays += r.camera;
+                    bounce_rays += r.bounce;
+                    std::lock_guard<std::mutex> lock(progress_mutex);
+                    d.add_to(diffraction_stats);
+                    if (control && control->progress)
+                        control->progress(samples_done += rays, samples_total);
                 });
         });
-        const double rays = static_cast<double>(samples_total);
-        for (std::size_t k = 0; k < cell_count; ++k)
-            image.pixels[k] = static_cast<float>(sums[k] / rays);
+        for (std::size_t c = 0; c < cells.size(); ++c)
+            image.pixels[c] = static_cast<float>(cells[c]);
     }
     if (cancelled)
         throw Cancelled();
