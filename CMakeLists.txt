@@ -45,6 +45,7 @@ set(FSDIFF_CORE_SOURCES
     shaders/registry.cpp
     src/diffraction/edge_wave.cpp
     src/diffraction/aperture.cpp
+    src/diffraction/beam_moments.cpp
     src/diffraction/lobe_simd.cpp
     src/diffraction/canonical_distribution.cpp
     src/diffraction/lobe.cpp
@@ -132,6 +133,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/support/scene_builder.cpp
       tests/support/cli_runner.cpp
       tests/support/fraunhofer_reference.cpp
+      tests/support/gauss_legendre.cpp
       tests/unit/rng_test.cpp
       tests/unit/warp_test.cpp
       tests/unit/shader_test.cpp
@@ -149,6 +151,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/unit/determinism_test.cpp
       tests/unit/edge_wave_test.cpp
       tests/unit/aperture_test.cpp
+      tests/unit/beam_moments_test.cpp
       tests/unit/fraunhofer_reference_test.cpp
       tests/unit/lobe_accuracy_test.cpp
       tests/unit/lobe_simd_test.cpp

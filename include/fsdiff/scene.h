@@ -27,8 +27,8 @@ struct DiffractionParameters {
     std::optional<double> wavelength_m;
     std::optional<double> sigma_wavelengths;      ///< beam sigma / lambda
     std::optional<double> footprint_sigmas;       ///< R_f / sigma
-    std::optional<double> max_edge_over_sigma;    ///< PLA subdivision threshold
-    std::optional<int> max_subdivision_depth;     ///< PLA splits
+    std::optional<double> max_edge_over_sigma;    ///< longest edge piece, in sigma
+    std::optional<int> max_subdivision_depth;     ///< at most 2^depth pieces per edge
     std::optional<double> far_field_wavelengths;  ///< minimum arriving segment, in lambda
     std::optional<int> max_diffractions;          ///< per path
 

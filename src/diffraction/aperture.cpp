@@ -3,16 +3,29 @@
 #include <cmath>
 #include <map>
 
+#include "diffraction/beam_moments.h"
+
 namespace fsdiff::diffraction {
 
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 
-// A piece during subdivision: local 3D vertices (relative to p), the depth
-// gradient of its face and, per edge i (v[i] -> v[i+1]), whether it lies on
-// an edge that carries a wave (a silhouette, or a crease between front faces
-// of different slope) and the mask length of that whole geometric edge
+// Edges and the beam's integrals reach one sigma past the footprint radius,
+// within the triangles the footprint holds. An edge that crosses the
+// footprint would otherwise end where the beam's amplitude is still
+// exp(-R_f^2 / (4 sigma^2)) (0.1 of its peak at R_f = 3 sigma), and that end
+// radiates: on a slit the lobe's error against the exact integral is 6.4 %
+// with edges cut at R_f = 3 sigma and 2.4 % with the margin, the same as
+// at R_f = 4 sigma (lobe_accuracy_test). At R_f + sigma the amplitude is
+// 0.018 of its peak. A tessellated edge ends at the last triangle the
+// footprint query returned, between R_f and R_f + sigma.
+constexpr double kEdgeMarginSigmas = 1.0;
+
+// A front face: local 3D vertices (relative to p), the depth gradient of its
+// face and, per edge i (v[i] -> v[i+1]), whether it lies on an edge that
+// carries a wave (a silhouette, or a crease between front faces of
+// different slope) and the mask length of that whole geometric edge
 // (chain_mask_lengths).
 struct Piece {
     std::array<glm::dvec3, 3> v;
@@ -27,6 +40,7 @@ struct Builder {
     const ApertureSettings& settings;
     Aperture& out;
     double radius;  // footprint radius R_f, m
+    double outer;   // R_f + sigma: how far edges and integrals reach, m
 
     glm::dvec2 project(const glm::dvec3& x) const {
         return {glm::dot(out.t, x), glm::dot(out.b, x)};
@@ -35,8 +49,7 @@ struct Builder {
 
     // The beam amplitude on the aperture plane; the depth phase enters per
     // direction, in edge_wave (edge_wave.h).
-    double amplitude(const glm::dvec3& x) const {
-        const glm::dvec2 q = project(x);
+    double amplitude(glm::dvec2 q) const {
         const double s = out.sigma;
         return std::exp(-glm::dot(q, q) / (4.0 * s * s)) / std::sqrt(kTwoPi * s * s);
     }
@@ -60,80 +73,64 @@ struct Builder {
         return inside ? 0.0 : best;
     }
 
-    void add(const Piece& piece, int depth_left) {
-        std::array<glm::dvec2, 3> u;
-        for (int i = 0; i < 3; ++i)
-            u[i] = project(piece.v[i]);
-        if (distance_to_origin(u) > radius)
-            return;  // outside the footprint: weight < exp(-R_f^2/(4 sigma^2))
-        double longest = 0.0;
-        for (int i = 0; i < 3; ++i)
-            longest = std::max(longest, glm::length(u[(i + 1) % 3] - u[i]));
-        if (longest > settings.max_edge_over_sigma * out.sigma && depth_left > 0) {
-            split(piece, depth_left - 1);
-            return;
-        }
-        emit(piece, u);
-    }
-
-    void split(const Piece& p, int depth_left) {
-        const glm::dvec3 m01 = 0.5 * (p.v[0] + p.v[1]), m12 = 0.5 * (p.v[1] + p.v[2]),
-                         m20 = 0.5 * (p.v[2] + p.v[0]);
-        // Outer halves keep their edge's flags; edges inside the parent are interior.
-        add({{p.v[0], m01, m20},
-             {p.silhouette[0], false, p.silhouette[2]},
-             {p.crease[0], false, p.crease[2]},
-             {p.mask_length[0], 0, p.mask_length[2]},
-             p.slope},
-            depth_left);
-        add({{m01, p.v[1], m12},
-             {p.silhouette[0], p.silhouette[1], false},
-             {p.crease[0], p.crease[1], false},
-             {p.mask_length[0], p.mask_length[1], 0},
-             p.slope},
-            depth_left);
-        add({{m20, m12, p.v[2]},
-             {false, p.silhouette[1], p.silhouette[2]},
-             {false, p.crease[1], p.crease[2]},
-             {0, p.mask_length[1], p.mask_length[2]},
-             p.slope},
-            depth_left);
-        add({{m01, m12, m20}, {false, false, false}, {false, false, false}, {0, 0, 0}, p.slope},
-            depth_left);
-    }
-
-    void emit(const Piece& piece, const std::array<glm::dvec2, 3>& u) {
+    // One front face: its projection (for the exit-point test), its exact
+    // share of P_A, psi(0) and M inside the disc of radius outer, and the wave
+    // pieces of its silhouette and crease edges.
+    void add(const Piece& piece) {
         ProjectedTriangle tri;
-        tri.u = u;
         for (int i = 0; i < 3; ++i)
-            tri.phi[i] = amplitude(piece.v[i]);
+            tri.u[i] = project(piece.v[i]);
+        if (distance_to_origin(tri.u) > outer)
+            return;  // outside the footprint and its margin
+        const std::array<glm::dvec2, 3>& u = tri.u;
         const double signed_area =
             0.5 * ((u[1].x - u[0].x) * (u[2].y - u[0].y) - (u[2].x - u[0].x) * (u[1].y - u[0].y));
         tri.area = std::abs(signed_area);
         if (!(tri.area > 0.0))
             return;  // seen edge-on: covers nothing
         out.triangles.push_back(tri);
-        for (int i = 0; i < 3; ++i) {
-            if (!piece.silhouette[i])
-                continue;
-            // Counter-clockwise in (t, b) puts the outward normal (e_y, -e_x)
-            // on the right of e; a clockwise piece is walked backwards.
-            const int from = signed_area > 0.0 ? i : (i + 1) % 3;
-            const int to = signed_area > 0.0 ? (i + 1) % 3 : i;
+        moments.add_triangle(u);
+        for (int i = 0; i < 3; ++i)
+            if (piece.silhouette[i])
+                add_edge(piece, i, signed_area > 0.0);
+    }
+
+    // The wave pieces of edge i: its part inside the disc of radius outer, cut into
+    // equal pieces of at most max_edge_over_sigma sigma (the PLA's linear
+    // amplitude along each), at most 2^max_subdivision_depth of them.
+    void add_edge(const Piece& piece, int i, bool counter_clockwise) {
+        // Counter-clockwise in (t, b) puts the outward normal (e_y, -e_x)
+        // on the right of e; a clockwise face is walked backwards.
+        const int from = counter_clockwise ? i : (i + 1) % 3;
+        const int to = counter_clockwise ? (i + 1) % 3 : i;
+        const glm::dvec2 a = project(piece.v[from]), b = project(piece.v[to]);
+        double s0 = 0.0, s1 = 0.0;
+        if (!clip_segment_to_disk(a, b, outer, s0, s1))
+            return;  // misses the disc, or end-on: carries nothing
+        const double za = depth(piece.v[from]), zb = depth(piece.v[to]);
+        const double inside = (s1 - s0) * glm::length(b - a);
+        const double most = std::ldexp(1.0, std::clamp(settings.max_subdivision_depth, 0, 30));
+        const int n = static_cast<int>(
+            std::clamp(std::ceil(inside / (settings.max_edge_over_sigma * out.sigma)), 1.0, most));
+        for (int j = 0; j < n; ++j) {
+            const double t0 = s0 + (s1 - s0) * j / n, t1 = s0 + (s1 - s0) * (j + 1) / n;
+            const glm::dvec2 q0 = a + t0 * (b - a), q1 = a + t1 * (b - a);
             EdgePiece e;
-            e.e = u[to] - u[from];
+            e.e = q1 - q0;
             if (!(glm::length(e.e) > 0.0))
-                continue;  // end-on: carries nothing
-            e.v = 0.5 * (u[from] + u[to]);
-            e.a = tri.phi[from];
-            e.b = tri.phi[to];
+                continue;
+            e.v = 0.5 * (q0 + q1);
+            e.a = amplitude(q0);
+            e.b = amplitude(q1);
             e.mask_length = std::max(piece.mask_length[i], glm::length(e.e));
-            e.z = 0.5 * (depth(piece.v[from]) + depth(piece.v[to]));
+            e.z = za + 0.5 * (t0 + t1) * (zb - za);
             e.g = piece.slope;
             e.crease = piece.crease[i];
             out.edges.push_back(e);
         }
     }
+
+    FaceMoments moments{out.sigma, outer};  // of the faces added
 };
 
 // Depth gradient of the plane with normal n: z = g.q + const, n.d != 0.
@@ -252,9 +249,9 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
     out.sigma = beam.sigma_m;
     out.p = beam.p;
     out.footprint_radius = settings.footprint_sigmas * beam.sigma_m;
-    Builder builder{beam, settings, out, out.footprint_radius};
+    Builder builder{beam, settings, out, out.footprint_radius,
+                    out.footprint_radius + kEdgeMarginSigmas * beam.sigma_m};
     std::vector<Piece> pieces;
-    std::vector<int> budgets;  // subdivision depth allowed per piece
     pieces.reserve(triangles.size());
     for (const FootprintTriangle& tri : triangles) {
         Piece piece;
@@ -279,53 +276,20 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
             piece.silhouette[i] = !front_neighbour || piece.crease[i];
             piece.mask_length[i] = 0.0;  // set by chain_mask_lengths below
         }
-        // The depth cap bounds work per footprint, not per triangle: a triangle
-        // much larger than the footprint first gets the splits that bring it
-        // down to the footprint's size (pieces outside are dropped at once).
-        double longest = 0.0;
-        for (int i = 0; i < 3; ++i)
-            longest = std::max(longest, glm::length(builder.project(piece.v[(i + 1) % 3]) -
-                                                    builder.project(piece.v[i])));
-        const int to_footprint =
-            longest > 2.0 * builder.radius
-                ? static_cast<int>(std::ceil(std::log2(longest / (2.0 * builder.radius))))
-                : 0;
         pieces.push_back(piece);
-        budgets.push_back(settings.max_subdivision_depth + std::min(to_footprint, 40));
     }
     chain_mask_lengths(pieces, builder);
-    for (std::size_t i = 0; i < pieces.size(); ++i)
-        builder.add(pieces[i], budgets[i]);
+    for (const Piece& piece : pieces)
+        builder.add(piece);
     if (out.edges.empty()) {
         out.triangles.clear();
         return out;
     }
-    cdouble integral = 0.0;  // sum_t int phi_PL, m
-    for (const ProjectedTriangle& t : out.triangles) {
-        // Integrals of barycentric monomials over a triangle of area |S|:
-        // int g1^a g2^b g3^c = 2 |S| a! b! c! / (a + b + c + 2)!.
-        // int |phi_PL|^2 = |S|/6 Re sum_{j<=l} phi_j conj(phi_l) (S2.32);
-        // int phi_PL = |S|/3 sum_j phi_j.
-        double p = 0.0;
-        for (int j = 0; j < 3; ++j)
-            for (int l = j; l < 3; ++l)
-                p += (t.phi[j] * std::conj(t.phi[l])).real();
-        out.power += t.area / 6.0 * p;
-        integral += t.area / 3.0 * (t.phi[0] + t.phi[1] + t.phi[2]);
-        // int q q^T phi_PL = sum_{i,j,l} u_i u_j^T phi_l int g_i g_j g_l, with
-        // int g_i^3 = |S|/10, int g_i^2 g_l = |S|/30, int g1 g2 g3 = |S|/60.
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j)
-                for (int l = 0; l < 3; ++l) {
-                    const int distinct = 1 + (j != i) + (l != i && l != j);
-                    const double w = distinct == 1 ? 0.1 : distinct == 2 ? 1.0 / 30.0 : 1.0 / 60.0;
-                    const cdouble c = t.area * w * t.phi[l];
-                    out.second_moment[0] += c * (t.u[i].x * t.u[j].x);
-                    out.second_moment[1] += c * (t.u[i].x * t.u[j].y);
-                    out.second_moment[2] += c * (t.u[i].y * t.u[j].x);
-                    out.second_moment[3] += c * (t.u[i].y * t.u[j].y);
-                }
-    }
+    const BeamMoments m = builder.moments.total();
+    out.power = m.power;
+    for (int i = 0; i < 4; ++i)
+        out.second_moment[i] = m.second_moment[i];
+    const cdouble integral = m.amplitude;  // sum_t int phi, m
     out.psi0 = out.k / kTwoPi * integral;
     if (std::abs(integral) > 0.0)
         for (int i = 0; i < 4; ++i)

@@ -18,10 +18,25 @@ double fract(double x) {
 }
 
 // The length whose canonical pattern the proposal uses for a piece: that of
-// the geometric edge it was cut from. The pieces of one edge add up
-// coherently to that edge's pattern, n times narrower than a piece's own.
-double proposal_length(const EdgePiece& e) {
-    return std::max(e.mask_length, glm::length(e.e));
+// the geometric edge it was cut from (the pieces of one edge add up
+// coherently to that edge's pattern, n times narrower than a piece's own),
+// but at most 4 sigma. The beam weights an edge by exp(-s^2 / (4 sigma^2))
+// along it, so however long the edge, its pattern along the edge is a
+// Gaussian of standard deviation 1 / (2 k sigma) in xi. A segment of length
+// L has sin^2(k L xi / 2) zeros at xi = 2 pi m / (k L), and every parallel
+// piece shares them; with L the edge's whole chord through the footprint
+// (up to 2 R_f = 8 sigma on the slit of docs/DIFFRACTION.md) the first
+// zero falls where the Gaussian is still 0.29 of its peak, and weights
+// eval / pdf there reached 4000 times their mean. At L = 4 sigma the
+// first zero is at xi = pi / (2 k sigma), where the Gaussian is down to
+// exp(-pi^2 / 2) ~ 7e-3, and at half power the proposal is 1.2 times wider
+// than the Gaussian. Shorter caps widen it further and cost variance where
+// the peak matters (3x the standard error at 2 sigma behind a long wall,
+// diffraction_render_test).
+constexpr double kCoherentLengthSigmas = 4.0;
+
+double proposal_length(const EdgePiece& e, double sigma) {
+    return std::min(std::max(e.mask_length, glm::length(e.e)), kCoherentLengthSigmas * sigma);
 }
 
 bool inside_triangle(const ProjectedTriangle& t, glm::dvec2 q) {
@@ -132,7 +147,7 @@ double Lobe::mixture_pdf(glm::dvec2 xi) const {
         if (!(w > 0.0))
             continue;
         const glm::dvec2 e = aperture_.edges[j].e;
-        const double scale = k * proposal_length(aperture_.edges[j]);  // k L, rad
+        const double scale = k * proposal_length(aperture_.edges[j], aperture_.sigma);  // k L, rad
         const double len = glm::length(e);
         const glm::dvec2 zeta =
             (scale / len) * glm::dvec2(glm::dot(e, xi), e.y * xi.x - e.x * xi.y);
@@ -167,8 +182,8 @@ LobeSample Lobe::sample(double u_select, glm::dvec2 u) const {
         const glm::dvec2 zeta = CanonicalDistribution::get(term).sample(u);
         const glm::dvec2 e = aperture_.edges[j].e;
         const glm::dvec2 e_hat = e / glm::length(e), m_hat(e_hat.y, -e_hat.x);
-        out.xi =
-            (zeta.x * e_hat + zeta.y * m_hat) / (aperture_.k * proposal_length(aperture_.edges[j]));
+        out.xi = (zeta.x * e_hat + zeta.y * m_hat) /
+                 (aperture_.k * proposal_length(aperture_.edges[j], aperture_.sigma));
     }
     out.pdf = pdf(out.xi);
     if (glm::dot(out.xi, out.xi) < 1.0 && out.pdf > 0.0)

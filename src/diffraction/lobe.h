@@ -33,8 +33,10 @@
 //   constants of the table's domain) or else the alpha2 term, zeta from that
 //   term's table (canonical_distribution.h) and xi = (zeta_x e^ + zeta_y m^) / (k L),
 //   so that p_xi = (k L)^2 p_zeta. L is the length of the geometric edge the
-//   piece was cut from (mask_length): the pieces of one edge add up
-//   coherently to that edge's narrower pattern.
+//   piece was cut from (mask_length: the pieces of one edge add up
+//   coherently to that edge's narrower pattern), capped at 4 sigma: the
+//   beam's Gaussian profile along a longer edge limits its pattern's
+//   narrowness (lobe.cpp, proposal_length).
 // The cross term, the depth phase, the face slopes and the mask of longer
 // edges are left to the weights.
 #pragma once

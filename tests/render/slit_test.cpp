@@ -4,8 +4,8 @@
 // lambda: the far field). The rendered fringe minima must lie within 1 %
 // of sin(theta) = m lambda / w of those of the exact Fraunhofer pattern of
 // the Gaussian beam (averaged over where the beam's rays hit the screen),
-// whose minima lie within 1 % of m lambda / w; the profile's deviation
-// from that pattern is reported (docs/DIFFRACTION.md).
+// whose minima lie within 1 % of m lambda / w, and the profile must lie
+// within 5 % (energy-weighted) of that pattern (docs/DIFFRACTION.md).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -56,7 +56,7 @@ double parabola_vertex(const std::vector<double>& x, const std::vector<double>& 
 
 }  // namespace
 
-TEST_CASE("slit: far-field fringe minima at sin(theta) = m lambda / w",
+TEST_CASE("slit: far-field fringe minima at sin(theta) = m lambda / w, profile within 5 %",
           "[stat][render][diffraction]") {
     test::SceneBuilder b;
     const int screen = b.material(make_lambert(Spectrum(0.0f)));
@@ -90,7 +90,7 @@ TEST_CASE("slit: far-field fringe minima at sin(theta) = m lambda / w",
     const auto scene = b.build();
     RenderSettings s;
     s.irradiance_plane = "far";
-    s.spp = 150;
+    s.spp = 3000;  // 720 000 rays: see the profile check below
     s.max_depth = 1;
     RenderStats stats;
     const Image img = render(*scene, s, &stats);
@@ -165,23 +165,37 @@ TEST_CASE("slit: far-field fringe minima at sin(theta) = m lambda / w",
         }
     }
 
-    // The profile beyond the 0th order (|xi| in [0.035, 0.28]): both
-    // normalised to unit power there, energy-weighted L1 difference.
-    double rendered_sum = 0, reference_sum = 0;
-    for (int i = 0; i < kCells; ++i)
-        if (std::abs(xi[static_cast<std::size_t>(i)]) > 0.035 &&
-            std::abs(xi[static_cast<std::size_t>(i)]) < 0.28) {
-            rendered_sum += power[static_cast<std::size_t>(i)];
-            reference_sum += reference[static_cast<std::size_t>(i)];
+    // The profile beyond the 0th order (|xi| in [0.035, 0.28]), in bins of
+    // 4 cells (0.0096 in xi, 8 bins per fringe): both normalised to unit
+    // power there, the energy-weighted L1 difference. At this many rays the
+    // noise alone is ~3 %: per cell (no bins) it is 5 %.
+    std::vector<double> rendered_bins, reference_bins;
+    for (int i = 0; i + 4 <= kCells; i += 4) {
+        double p = 0, r = 0;
+        bool in = true;
+        for (int j = i; j < i + 4; ++j) {
+            const double x = std::abs(xi[static_cast<std::size_t>(j)]);
+            in = in && x > 0.035 && x < 0.28;
+            p += power[static_cast<std::size_t>(j)];
+            r += reference[static_cast<std::size_t>(j)];
         }
+        if (in) {
+            rendered_bins.push_back(p);
+            reference_bins.push_back(r);
+        }
+    }
+    double rendered_sum = 0, reference_sum = 0;
+    for (std::size_t i = 0; i < rendered_bins.size(); ++i) {
+        rendered_sum += rendered_bins[i];
+        reference_sum += reference_bins[i];
+    }
     double difference = 0;
-    for (int i = 0; i < kCells; ++i)
-        if (std::abs(xi[static_cast<std::size_t>(i)]) > 0.035 &&
-            std::abs(xi[static_cast<std::size_t>(i)]) < 0.28)
-            difference += std::abs(power[static_cast<std::size_t>(i)] / rendered_sum -
-                                   reference[static_cast<std::size_t>(i)] / reference_sum);
-    WARN("slit profile: energy-weighted difference from the exact Fraunhofer pattern "
-         << difference << " (" << stats.diffraction_stats.lobes << " lobes, "
-         << stats.render_seconds << " s)");
+    for (std::size_t i = 0; i < rendered_bins.size(); ++i)
+        difference += std::abs(rendered_bins[i] / rendered_sum - reference_bins[i] / reference_sum);
+    INFO("slit profile: energy-weighted difference from the exact Fraunhofer pattern "
+         << difference << " over " << rendered_bins.size() << " bins ("
+         << stats.diffraction_stats.lobes << " lobes, " << stats.render_seconds << " s)");
+    CHECK(rendered_bins.size() > 40);
+    CHECK(difference < 0.05);
     CHECK(stats.diffraction_stats.no_exit_point == 0);
 }

@@ -1,6 +1,7 @@
 // Lobes shared by the unit and statistical tests of src/diffraction/lobe.h.
 #pragma once
 
+#include <algorithm>
 #include <utility>
 #include <vector>
 
@@ -21,7 +22,12 @@ using diffraction::Lobe;
 inline diffraction::Aperture hand_aperture(std::vector<EdgePiece> edges, double k) {
     Aperture ap;
     ap.k = k;
+    // A beam wide enough that no edge is longer than the 4 sigma the
+    // proposal caps its length at (lobe.cpp): these edges are not cut from
+    // a footprint, and the proposal follows their own lengths.
     ap.sigma = 1.0;
+    for (const EdgePiece& e : edges)
+        ap.sigma = std::max(ap.sigma, std::max(e.mask_length, glm::length(e.e)));
     ap.footprint_radius = 3.0;
     ap.power = 1.0;
     ap.edges = std::move(edges);

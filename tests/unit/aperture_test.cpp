@@ -5,6 +5,7 @@
 
 #include "diffraction/aperture.h"
 #include "tests/support/diffraction_shapes.h"
+#include "tests/support/gauss_legendre.h"
 
 using namespace fsdiff;
 using namespace fsdiff::diffraction;
@@ -23,19 +24,24 @@ Beam beam_at(const glm::dvec3& p = glm::dvec3(0.0)) {
     return beam;
 }
 
-// Midpoint rule on the Duffy-collapsed square of every piece (q = u0 +
-// b1 (u1 - u0) + b2 (u2 - u0), b1 = u (1 - w), b2 = u w, d^2q = 2 |S| u du dw):
-// calls f(q, phi_PL(q), weight) at m^2 points per piece.
+// Gauss-Legendre (20 x 20 points) on the Duffy-collapsed square of every
+// projected face (q = u0 + b1 (u1 - u0) + b2 (u2 - u0), b1 = u (1 - w),
+// b2 = u w, d^2q = 2 |S| u du dw), of the exact beam amplitude: calls
+// f(q, phi(q), weight). The faces of these tests lie inside the footprint
+// disc, and the integrand is smooth there, so the rule is exact to ~1e-12.
 template <typename F>
-void integrate_pieces(const Aperture& ap, int m, const F& f) {
+void integrate_faces(const Aperture& ap, const F& f) {
+    const test::GaussRule& rule = test::gauss_rule(20);
+    const std::vector<double>&x = rule.x, &wx = rule.w;
     for (const ProjectedTriangle& t : ap.triangles)
-        for (int i = 0; i < m; ++i)
-            for (int j = 0; j < m; ++j) {
-                const double u = (i + 0.5) / m, w = (j + 0.5) / m;
+        for (std::size_t i = 0; i < x.size(); ++i)
+            for (std::size_t j = 0; j < x.size(); ++j) {
+                const double u = x[i], w = x[j];
                 const double b1 = u * (1 - w), b2 = u * w, b0 = 1 - b1 - b2;
                 const glm::dvec2 q = b0 * t.u[0] + b1 * t.u[1] + b2 * t.u[2];
-                const cdouble phi = b0 * t.phi[0] + b1 * t.phi[1] + b2 * t.phi[2];
-                f(q, phi, 2 * t.area * u / (m * m));
+                const double phi = std::exp(-glm::dot(q, q) / (4 * kSigma * kSigma)) /
+                                   std::sqrt(2 * M_PI * kSigma * kSigma);
+                f(q, phi, 2 * t.area * u * wx[i] * wx[j]);
             }
 }
 
@@ -67,18 +73,15 @@ TEST_CASE("aperture: half plane through the beam centre", "[diffraction]") {
         CHECK(e.mask_length == Approx(6 * kSigma));
         CHECK(glm::length(e.e) <= kSigma * (1 + 1e-12));
     }
-    // Half the beam's power, less what lies beyond the footprint (pieces
-    // wholly outside R_f = 3 sigma are dropped; |phi|^2 beyond it holds
-    // e^-4.5 of the power), less the PLA's error (~3 % at edges <= sigma).
-    CHECK(ap.power < 0.5);
-    CHECK(ap.power > 0.5 * (1 - std::exp(-4.5)) - 0.03);
-    // psi(0) = (k / 2 pi) int_{x > 0} phi: the Gaussian phi (variance 2 sigma^2)
-    // integrates to 2 sqrt(2 pi sigma^2) over the plane; half of it here,
-    // less the part beyond the footprint (up to e^-9/4 of it).
-    const double full =
-        (2 * M_PI / kLambda) / (2 * M_PI) * std::sqrt(2 * M_PI * kSigma * kSigma) * 2;
-    CHECK(ap.psi0.real() < 0.5 * full * 1.03);
-    CHECK(ap.psi0.real() > 0.5 * full * (1 - std::exp(-2.25)) * 0.97);
+    // Half the beam's power within R_f + sigma = 4 sigma (|phi|^2 beyond it
+    // holds e^-8 of the power).
+    CHECK(ap.power == Approx(0.5 * (1 - std::exp(-8.0))).epsilon(1e-12));
+    // psi(0) = (k / 2 pi) int_{x > 0, |q| < 4 sigma} phi: the Gaussian phi
+    // (variance 2 sigma^2) integrates to 2 sqrt(2 pi sigma^2) (1 - e^-4)
+    // over that disc; half of it here.
+    const double disc = (2 * M_PI / kLambda) / (2 * M_PI) * std::sqrt(2 * M_PI * kSigma * kSigma) *
+                        2 * (1 - std::exp(-4.0));
+    CHECK(ap.psi0.real() == Approx(0.5 * disc).epsilon(1e-12));
     CHECK(std::abs(ap.psi0.imag()) < 1e-9 * ap.psi0.real());
 }
 
@@ -132,53 +135,34 @@ TEST_CASE("aperture: back faces, degenerate and non-finite triangles are ignored
     CHECK(with.power == Approx(base.power).epsilon(1e-14));
 }
 
-TEST_CASE("aperture: power and psi(0) closed forms against quadrature", "[diffraction]") {
-    // An offset rectangle. (1) The closed forms S2.32 and B.2 equal the
-    // integrals of |phi_PL|^2 and phi_PL over the pieces, by quadrature in
-    // barycentric coordinates. (2) As the pieces shrink, the PLA converges
-    // to the exact beam: quadrature of phi itself over the rectangle.
+TEST_CASE("aperture: power and psi(0) are the exact integrals of the beam", "[diffraction]") {
+    // An offset rectangle inside the footprint: P_A and psi(0) are the
+    // integrals of |phi|^2 and phi over it (not of the PLA), whatever the
+    // edge pieces' length.
     const double x0 = 0.3 * kSigma, x1 = 1.7 * kSigma, y0 = -0.6 * kSigma, y1 = 0.7 * kSigma;
-    double exact_power = 0, exact_integral = 0;
-    const int n = 400;
-    const double dx = (x1 - x0) / n, dy = (y1 - y0) / n;
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) {
-            const double x = x0 + (i + 0.5) * dx, y = y0 + (j + 0.5) * dy;
-            const double phi = std::exp(-(x * x + y * y) / (4 * kSigma * kSigma)) /
-                               std::sqrt(2 * M_PI * kSigma * kSigma);
-            exact_power += phi * phi * dx * dy;
-            exact_integral += phi * dx * dy;
-        }
-    double previous_error = 1.0;
-    for (double max_edge : {1.0, 0.5, 0.25, 0.125}) {
+    for (double max_edge : {1.0, 0.25}) {
         ApertureSettings settings;
         settings.max_edge_over_sigma = max_edge;
         const Aperture ap =
             build_aperture(test::facing_rectangle(x0, x1, y0, y1), beam_at(), settings);
-        double pl_power = 0;
-        cdouble pl_integral = 0;
-        integrate_pieces(ap, 60, [&](glm::dvec2, cdouble phi, double weight) {
-            pl_power += std::norm(phi) * weight;
-            pl_integral += phi * weight;
+        double power = 0, integral = 0;
+        integrate_faces(ap, [&](glm::dvec2, double phi, double weight) {
+            power += phi * phi * weight;
+            integral += phi * weight;
         });
-        INFO("max edge " << max_edge << " sigma: " << ap.triangles.size() << " pieces");
-        CHECK(ap.power == Approx(pl_power).epsilon(1e-3));  // midpoint rule error ~1/m^2
-        CHECK(std::abs(ap.psi0 - ap.k / (2 * M_PI) * pl_integral) < 1e-3 * std::abs(ap.psi0));
-        const double error = std::abs(ap.power - exact_power) / exact_power;
-        INFO("PLA power error " << error);
-        CHECK(error < previous_error);  // converges with subdivision
-        previous_error = error;
+        INFO("max edge " << max_edge << " sigma");
+        CHECK(ap.triangles.size() == 2);  // faces are not subdivided
+        CHECK(ap.power == Approx(power).epsilon(1e-10));
+        CHECK(std::abs(ap.psi0 - ap.k / (2 * M_PI) * integral) < 1e-10 * std::abs(ap.psi0));
     }
-    CHECK(previous_error < 0.005);
 }
 
 namespace {
-// (k / 2 pi) int phi_PL exp(-i k xi.q) over the aperture's pieces, by
-// quadrature on the Duffy-collapsed square: the PLA field itself, with
-// nothing dropped.
-cdouble pla_field(const Aperture& ap, glm::dvec2 xi, int m = 40) {
+// (k / 2 pi) int phi exp(-i k xi.q) over the aperture's faces, by quadrature:
+// the exact field of the obstacle, with nothing dropped.
+cdouble exact_field(const Aperture& ap, glm::dvec2 xi) {
     cdouble sum = 0;
-    integrate_pieces(ap, m, [&](glm::dvec2 q, cdouble phi, double weight) {
+    integrate_faces(ap, [&](glm::dvec2 q, double phi, double weight) {
         const double phase = -ap.k * glm::dot(xi, q);
         sum += phi * cdouble(std::cos(phase), std::sin(phase)) * weight;
     });
@@ -187,15 +171,12 @@ cdouble pla_field(const Aperture& ap, glm::dvec2 xi, int m = 40) {
 }  // namespace
 
 TEST_CASE("aperture: second moment and the 0th-order peak's curvature", "[diffraction]") {
-    SECTION("M against quadrature, offset rectangle with a depth phase") {
-        // Tilt the plate slightly so amplitudes are complex.
-        auto tris = test::facing_rectangle(0.3 * kSigma, 1.7 * kSigma, -0.6 * kSigma, 0.7 * kSigma);
-        for (auto& t : tris)
-            for (auto& v : t.v)
-                v.z += 0.004 * v.y;
-        const Aperture ap = build_aperture(tris, beam_at());
-        std::array<cdouble, 4> m{};
-        integrate_pieces(ap, 60, [&](glm::dvec2 q, cdouble phi, double weight) {
+    SECTION("M against quadrature, offset rectangle") {
+        const Aperture ap = build_aperture(
+            test::facing_rectangle(0.3 * kSigma, 1.7 * kSigma, -0.6 * kSigma, 0.7 * kSigma),
+            beam_at());
+        std::array<double, 4> m{};
+        integrate_faces(ap, [&](glm::dvec2 q, double phi, double weight) {
             m[0] += phi * weight * (q.x * q.x);
             m[1] += phi * weight * (q.x * q.y);
             m[2] += phi * weight * (q.y * q.x);
@@ -203,7 +184,7 @@ TEST_CASE("aperture: second moment and the 0th-order peak's curvature", "[diffra
         });
         for (int i = 0; i < 4; ++i) {
             INFO("component " << i);
-            CHECK(std::abs(ap.second_moment[i] - m[i]) < 1e-3 * std::abs(m[0]));
+            CHECK(std::abs(ap.second_moment[i] - m[i]) < 1e-10 * std::abs(m[0]));
         }
     }
     SECTION("Sigma0^-1 against the numerical Hessian of |psi|^2 at 0, centred square") {
@@ -214,7 +195,7 @@ TEST_CASE("aperture: second moment and the 0th-order peak's curvature", "[diffra
             beam_at());
         const double h = 2e-4;
         auto intensity = [&](double x, double y) {
-            return std::norm(pla_field(ap, glm::dvec2(x, y)));
+            return std::norm(exact_field(ap, glm::dvec2(x, y)));
         };
         const double i0 = intensity(0, 0);
         const double hxx = (intensity(h, 0) - 2 * i0 + intensity(-h, 0)) / (h * h);
@@ -225,10 +206,9 @@ TEST_CASE("aperture: second moment and the 0th-order peak's curvature", "[diffra
         CHECK(std::norm(ap.psi0) == Approx(i0).epsilon(1e-4));
         CHECK(ap.inverse_peak_covariance[0] == Approx(-hxx / i0).epsilon(1e-3));
         CHECK(ap.inverse_peak_covariance[3] == Approx(-hyy / i0).epsilon(1e-3));
-        // The diagonal that splits the square breaks the PLA's symmetry a
-        // little: a small cross term, the same in both.
+        // The square is symmetric in x and y: no cross term in either.
         CHECK(ap.inverse_peak_covariance[1] ==
-              Approx(-hxy / i0).margin(1e-4 * ap.inverse_peak_covariance[0]));
+              Approx(-hxy / i0).margin(1e-6 * ap.inverse_peak_covariance[0]));
         CHECK(ap.inverse_peak_covariance[2] ==
               Approx(ap.inverse_peak_covariance[1]).epsilon(1e-12));
     }

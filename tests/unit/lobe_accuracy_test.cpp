@@ -96,18 +96,18 @@ TEST_CASE("lobe vs exact Fraunhofer integral: a slit in a screen", "[diffraction
         return test::psi_rectangle(-big, -w / 2, -big, big, 0.0, k, kSigma, xi) +
                test::psi_rectangle(w / 2, big, -big, big, 0.0, k, kSigma, xi);
     };
-    // The slit's edges cross the whole footprint, so they end where it does:
-    // at R_f = 3 sigma the beam amplitude is still e^(-9/4) = 0.1 of its peak
-    // and the cut costs ~3 % (docs/DIFFRACTION.md); at 4 sigma it is gone.
+    // The slit's edges cross the whole footprint. Cut at R_f = 3 sigma, where
+    // the beam amplitude is still e^(-9/4) = 0.1 of its peak, they would end
+    // abruptly and cost ~4 %; edges reach R_f + sigma (aperture.cpp), and
+    // the error is that of R_f = 4 sigma, the PLA's at these pieces.
     std::size_t edges = 0;
     const double coarse = lobe_error(screen, exact, 0.5, 200, &edges, 3.0);
     INFO("R_f = 3 sigma, edges <= sigma/2: " << edges << " edges, error " << 100 * coarse << " %");
     CHECK(edges > 0);
-    CHECK(coarse <= 0.06);
+    CHECK(coarse <= 0.03);
     const double wide = lobe_error(screen, exact, 0.5, 200, &edges, 4.0);
     INFO("R_f = 4 sigma, edges <= sigma/2: " << edges << " edges, error " << 100 * wide << " %");
     CHECK(wide <= 0.03);
-    CHECK(wide < coarse);
 }
 
 TEST_CASE("lobe vs exact Fraunhofer integral: a triangle", "[diffraction]") {

@@ -164,8 +164,10 @@ std::vector<NamedAperture> test_apertures() {
         out.push_back({"plate tilted by 60 degrees", build_aperture(plate, test_beam())});
     }
     {
+        // Each hole edge (0.25 sigma) cut into 3 pieces, and the rim within
+        // R_f + sigma into pieces of 0.1 sigma: several blocks of every lane count.
         ApertureSettings fine;
-        fine.max_edge_over_sigma = 0.5;
+        fine.max_edge_over_sigma = 0.1;
         out.push_back(
             {"tilted plate with a 40-gon hole",
              build_aperture(plate_with_hole(40, 1.6 * s, 4.0 * s, 0.35), test_beam(), fine)});
