@@ -156,6 +156,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/unit/lobe_accuracy_test.cpp
       tests/unit/lobe_simd_test.cpp
       tests/unit/lobe_test.cpp
+      tests/unit/lobe_reciprocity_test.cpp
       tests/unit/lobe_hard_cases_test.cpp
       tests/stat/chi2_support_test.cpp
       tests/stat/shader_chi2_test.cpp

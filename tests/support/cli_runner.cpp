@@ -79,8 +79,18 @@ CliResult run_cli_interrupted(const std::vector<std::string>& args, double delay
 
 std::string temp_dir(const std::string& name) {
     namespace fs = std::filesystem;
-    const fs::path dir =
-        fs::temp_directory_path() / ("fsdiff_tests_" + std::to_string(getpid())) / name;
+    // The test process's own root, removed with everything under it when the
+    // process exits (ctest runs every test case in a process of its own, and
+    // a test that fails half-way would otherwise leave its files behind).
+    struct Root {
+        fs::path path = fs::temp_directory_path() / ("fsdiff_tests_" + std::to_string(getpid()));
+        ~Root() {
+            std::error_code ignored;
+            fs::remove_all(path, ignored);
+        }
+    };
+    static const Root root;
+    const fs::path dir = root.path / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir.string();
