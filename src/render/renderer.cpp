@@ -1,15 +1,18 @@
 // fsdiff::render: the camera, the tiles, the threads and the film.
 //
-// Work is split into 16x16-pixel tiles scheduled by TBB. Each pixel sample
-// draws from its own random stream (core/rng.h) and each pixel's samples are
-// summed in sample order by one thread, so the image is bit-identical for
-// any thread count.
+// Work is split into 16x16-pixel tiles scheduled by TBB (and, for images of
+// fewer than 64 tiles, each tile's samples into ranges: sample_chunks). Each
+// pixel sample draws from its own random stream (core/rng.h), each range's
+// samples are summed in sample order by one thread and the ranges in range
+// order, so the image is bit-identical for any thread count.
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -69,19 +72,18 @@ struct TileCounters {
 // estimate, at raster position `raster`, with the pixel sample's own stream.
 using PixelEstimator = std::function<Spectrum(vec2 raster, Rng&, TileCounters&)>;
 
-// Renders one tile into the image; each pixel is written by exactly one call.
+// Renders one tile's pixels for the samples [s0, s1): the sum of each
+// pixel's samples, in sample order, into sums[(y - y0) * kTileSize + (x - x0)].
 struct TileRenderer {
     const PixelEstimator& estimate;
     std::uint64_t seed;
-    int spp, width, height;
-    Image& image;
-    /// 3: RGB; 1: the mean of the three (irradiance planes).
-    int channels;
+    int width, height;
 
     /// Returns false, leaving the tile unfinished, when stop() turns true
     /// (checked before every pixel, so Ctrl-C is seen within one pixel's samples).
     template <typename Stop>
-    bool render(int x0, int y0, TileCounters& counters, const Stop& stop) const {
+    bool render(int x0, int y0, int s0, int s1, dvec3* sums, TileCounters& counters,
+                const Stop& stop) const {
         const int x1 = std::min(x0 + kTileSize, width), y1 = std::min(y0 + kTileSize, height);
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
@@ -90,7 +92,7 @@ struct TileRenderer {
                 const auto pixel =
                     static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(width) + x;
                 dvec3 sum(0.0);
-                for (int s = 0; s < spp; ++s) {
+                for (int s = s0; s < s1; ++s) {
                     Rng rng = Rng::for_sample(seed, pixel, static_cast<std::uint64_t>(s));
                     const vec2 raster(static_cast<float>(x) + rng.uniform(),
                                       static_cast<float>(y) + rng.uniform());
@@ -100,17 +102,24 @@ struct TileRenderer {
                     else
                         ++counters.invalid;
                 }
-                const dvec3 mean = sum / static_cast<double>(spp);
-                if (channels == 1)
-                    image.pixels[pixel] = static_cast<float>((mean.x + mean.y + mean.z) / 3.0);
-                else
-                    for (int c = 0; c < 3; ++c)
-                        image.pixels[pixel * 3 + c] = static_cast<float>(mean[c]);
-                counters.samples += static_cast<std::uint64_t>(spp);
+                sums[(y - y0) * kTileSize + (x - x0)] = sum;
+                counters.samples += static_cast<std::uint64_t>(s1 - s0);
             }
         return true;
     }
 };
+
+// Work items: every tile, and for small images every tile's samples cut into
+// `chunks` ranges, so that a radio map of a few cells still keeps every
+// thread busy. The cut depends only on the image and spp, never on the
+// thread count, and chunk sums are added in chunk order: the image is the
+// same for any thread count. At 64 tiles and more there is one chunk, and
+// each pixel's samples are one sum in sample order.
+constexpr int kMinWorkItems = 64;
+
+int sample_chunks(int tile_count, int spp) {
+    return std::clamp((kMinWorkItems + tile_count - 1) / tile_count, 1, spp);
+}
 
 }  // namespace
 
@@ -232,19 +241,62 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
                (control && control->cancel && control->cancel->load(std::memory_order_relaxed));
     };
     DiffractionStats diffraction_stats;
-    const TileRenderer tiles{estimate, settings.seed, spp, width, height, image, image.channels()};
+    const TileRenderer tiles{estimate, settings.seed, width, height};
     if (!(plane && plane->light_tracing())) {
+        const int chunks = sample_chunks(tile_count, spp);
+        constexpr std::size_t kTilePixels = kTileSize * kTileSize;
+        // The mean of a tile's pixels from its chunks' sums, added in chunk order.
+        const auto write_tile = [&](int tile, const dvec3* chunk_sums) {
+            const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
+            for (int y = y0; y < std::min(y0 + kTileSize, height); ++y)
+                for (int x = x0; x < std::min(x0 + kTileSize, width); ++x) {
+                    const std::size_t local =
+                        static_cast<std::size_t>((y - y0) * kTileSize + (x - x0));
+                    dvec3 sum = chunk_sums[local];
+                    for (int c = 1; c < chunks; ++c)
+                        sum += chunk_sums[kTilePixels * static_cast<std::size_t>(c) + local];
+                    const dvec3 mean = sum / static_cast<double>(spp);
+                    const std::size_t pixel =
+                        static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                        static_cast<std::size_t>(x);
+                    // 3 channels: RGB; 1: the mean of the three (irradiance planes).
+                    if (image.channels() == 1)
+                        image.pixels[pixel] = static_cast<float>((mean.x + mean.y + mean.z) / 3.0);
+                    else
+                        for (int ch = 0; ch < 3; ++ch)
+                            image.pixels[pixel * 3 + static_cast<std::size_t>(ch)] =
+                                static_cast<float>(mean[ch]);
+                }
+        };
+        // With several chunks, every (tile, chunk) has its own sums (fewer
+        // than 64 tiles: at most 64 x 256 pixels' worth).
+        std::vector<dvec3> chunk_sums(
+            chunks > 1 ? static_cast<std::size_t>(tile_count * chunks) * kTilePixels : 0);
         arena.execute([&] {
             tbb::parallel_for(
-                tbb::blocked_range<int>(0, tile_count, 1),
+                tbb::blocked_range<int>(0, tile_count * chunks, 1),
                 [&](const tbb::blocked_range<int>& range) {
-                    for (int tile = range.begin(); tile != range.end(); ++tile) {
+                    for (int item = range.begin(); item != range.end(); ++item) {
+                        const int tile = item / chunks, chunk = item % chunks;
+                        const int s0 =
+                            static_cast<int>(static_cast<long long>(spp) * chunk / chunks);
+                        const int s1 =
+                            static_cast<int>(static_cast<long long>(spp) * (chunk + 1) / chunks);
+                        std::array<dvec3, kTilePixels> own{};
+                        dvec3* sums = chunks > 1
+                                          ? chunk_sums.data() +
+                                                (static_cast<std::size_t>(tile) * chunks + chunk) *
+                                                    kTilePixels
+                                          : own.data();
                         TileCounters counters;
                         if (!tiles.render((tile % tiles_x) * kTileSize,
-                                          (tile / tiles_x) * kTileSize, counters, stop_requested)) {
+                                          (tile / tiles_x) * kTileSize, s0, s1, sums, counters,
+                                          stop_requested)) {
                             cancelled = true;
                             return;
                         }
+                        if (chunks == 1)
+                            write_tile(tile, own.data());
                         camera_rays += counters.rays.camera;
                         bounce_rays += counters.rays.bounce;
                         shadow_rays += counters.rays.shadow;
@@ -257,6 +309,10 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
                 },
                 tbb::simple_partitioner());
         });
+        if (chunks > 1 && !cancelled)
+            for (int tile = 0; tile < tile_count; ++tile)
+                write_tile(tile, chunk_sums.data() +
+                                     static_cast<std::size_t>(tile) * chunks * kTilePixels);
     } else {
         std::vector<double> cells;
         arena.execute([&] {
