@@ -4,6 +4,9 @@
 // sigma = 25 lambda: energy-weighted relative error outside the central peak.
 #include <catch2/catch.hpp>
 
+#include <map>
+#include <utility>
+
 #include "diffraction/aperture.h"
 #include "tests/support/diffraction_shapes.h"
 #include "tests/support/fraunhofer_reference.h"
@@ -235,4 +238,72 @@ TEST_CASE("lobe vs exact Fraunhofer integral: the mesh's tessellation does not c
                << " %)");
         CHECK(std::abs(e - single) < 0.003);
     }
+}
+
+TEST_CASE("lobe vs exact Fraunhofer integral: a star-shaped hole in a screen", "[diffraction]") {
+    // The hole of scenes/star_aperture.gltf: 5 points, outer radius 2.4
+    // sigma, inner radius 0.96 sigma (30 and 12 um at 500 nm), in a screen
+    // reaching 5 sigma (beyond R_f + sigma); the beam point on the screen
+    // between two points of the star, 1.6 sigma from its centre. Outside the
+    // central peak the screen's field is minus the hole's (Babinet: the
+    // unobstructed beam's transform is e^-61 of its peak at |xi| = 0.05), so
+    // the reference integrates the star itself.
+    const int points = 5;
+    const double r_out = 2.4 * kSigma, r_in = 0.96 * kSigma, r_screen = 5 * kSigma;
+    std::vector<glm::dvec3> star, rim;
+    for (int i = 0; i < 2 * points; ++i) {
+        const double angle = M_PI / 2 + M_PI * i / points;
+        const double r = i % 2 == 0 ? r_out : r_in;
+        star.emplace_back(r * std::cos(angle), r * std::sin(angle), 0);
+        rim.emplace_back(r_screen * std::cos(angle), r_screen * std::sin(angle), 0);
+    }
+    const glm::dvec3 p(1.6 * kSigma * std::cos(M_PI / 2 + M_PI / points),
+                       1.6 * kSigma * std::sin(M_PI / 2 + M_PI / points), 0);
+    // The screen between the star and the rim, quad k = (s_k, s_k+1, r_k+1, r_k)
+    // as two triangles, both with normal -z (facing the beam); the star's
+    // edges and the rim are boundaries, the rest is shared.
+    const glm::dvec3 n(0, 0, -1);
+    std::vector<FootprintTriangle> screen;
+    const int m = 2 * points;
+    for (int k = 0; k < m; ++k) {
+        const auto i = static_cast<std::size_t>(k), i1 = static_cast<std::size_t>((k + 1) % m);
+        // Edges s_k -> s_k+1 (the star), s_k+1 -> r_k+1 (the next quad), r_k+1 -> s_k.
+        screen.push_back({{star[i], star[i1], rim[i1]}, {std::nullopt, n, n}});
+        // Edges s_k -> r_k+1, r_k+1 -> r_k (the rim), r_k -> s_k (the previous quad).
+        screen.push_back({{star[i], rim[i1], rim[i]}, {n, std::nullopt, n}});
+    }
+    for (auto& t : screen)
+        for (auto& v : t.v)
+            v -= p;  // the beam point at the origin, as test_beam() expects
+    std::vector<test::ReferenceTriangle> hole;
+    for (int k = 0; k < m; ++k) {
+        test::ReferenceTriangle t;
+        t.v[0] = -p;
+        t.v[1] = star[static_cast<std::size_t>((k + 1) % m)] - p;
+        t.v[2] = star[static_cast<std::size_t>(k)] - p;  // facing the beam, as the screen
+        hole.push_back(t);
+    }
+    const auto ref =
+        test::make_reference_aperture(hole, glm::dvec3(0), glm::dvec3(0, 0, 1), glm::dvec3(1, 0, 0),
+                                      glm::dvec3(0, 1, 0), kLambda, kSigma);
+    REQUIRE(ref.triangles.size() == hole.size());
+    test::QuadratureOptions fast;
+    fast.order = 12;
+    fast.coarse_order = 8;
+    // Order 12 is within 0.04 % of order 24 here; both settings below ask
+    // for the same directions, so each is integrated once.
+    std::map<std::pair<double, double>, cdouble> known;
+    const auto exact = [&](glm::dvec2 xi) {
+        const auto key = std::make_pair(xi.x, xi.y);
+        const auto it = known.find(key);
+        return it != known.end() ? it->second : known[key] = test::psi(ref, xi, fast);
+    };
+    std::size_t edges = 0, fine_edges = 0;
+    const double e = lobe_error(screen, exact, 0.5, 48, &edges);
+    const double fine = lobe_error(screen, exact, 0.25, 48, &fine_edges);
+    INFO("edges <= sigma/2: " << edges << " edges, error " << 100 * e << " %; <= sigma/4: "
+                              << fine_edges << " edges, " << 100 * fine << " %");
+    CHECK(edges >= 10);
+    CHECK(e <= 0.05);
+    CHECK(fine < e);
 }
