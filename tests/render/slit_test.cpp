@@ -192,8 +192,9 @@ void check_minimum(const FarField& f, double expected, double window) {
 }
 
 // The profile over lo < |xi| < hi in bins of `bin` cells: both normalised to
-// unit power there, the energy-weighted L1 difference.
-double profile_difference(const FarField& f, double lo, double hi, int bin, std::size_t& bins) {
+// unit power there, the energy-weighted L1 difference must be below 5 %,
+// over more than min_bins bins; and every lobe found an exit point.
+void check_profile(const FarField& f, double lo, double hi, int bin, std::size_t min_bins) {
     std::vector<double> rendered, reference;
     for (std::size_t i = 0; i + static_cast<std::size_t>(bin) <= f.xi.size();
          i += static_cast<std::size_t>(bin)) {
@@ -217,8 +218,12 @@ double profile_difference(const FarField& f, double lo, double hi, int bin, std:
     double difference = 0;
     for (std::size_t i = 0; i < rendered.size(); ++i)
         difference += std::abs(rendered[i] / rendered_sum - reference[i] / reference_sum);
-    bins = rendered.size();
-    return difference;
+    INFO("profile: energy-weighted difference from the exact Fraunhofer pattern "
+         << difference << " over " << rendered.size() << " bins of " << bin << " cells ("
+         << f.stats.diffraction_stats.lobes << " lobes, " << f.stats.render_seconds << " s)");
+    CHECK(rendered.size() > min_bins);
+    CHECK(difference < 0.05);
+    CHECK(f.stats.diffraction_stats.no_exit_point == 0);
 }
 
 }  // namespace
@@ -234,14 +239,7 @@ TEST_CASE("slit: far-field fringe minima at sin(theta) = m lambda / w, profile w
     // Beyond the 0th order, in bins of 4 cells (0.0096 in xi, 8 bins per
     // fringe). At this many rays the noise alone is ~3 %: per cell (no
     // bins) it is 5 %.
-    std::size_t bins = 0;
-    const double difference = profile_difference(f, 0.035, 0.28, 4, bins);
-    INFO("slit profile: energy-weighted difference from the exact Fraunhofer pattern "
-         << difference << " over " << bins << " bins (" << f.stats.diffraction_stats.lobes
-         << " lobes, " << f.stats.render_seconds << " s)");
-    CHECK(bins > 40);
-    CHECK(difference < 0.05);
-    CHECK(f.stats.diffraction_stats.no_exit_point == 0);
+    check_profile(f, 0.035, 0.28, 4, 40);
 }
 
 TEST_CASE("double slit: far-field minima at sin(theta) = (m + 1/2) lambda / s, profile within 5 %",
@@ -266,12 +264,5 @@ TEST_CASE("double slit: far-field minima at sin(theta) = (m + 1/2) lambda / s, p
             check_minimum(f, side * (m + 0.5) * kLambda / sep, 0.01);  // 20 cells
     // In bins of 8 cells (0.008 in xi, 5 bins per fringe): the noise alone
     // is ~3 % in bins of 4 cells, and the lobe's own error ~3 %.
-    std::size_t bins = 0;
-    const double difference = profile_difference(f, 0.04, 0.15, 8, bins);
-    INFO("double slit profile: energy-weighted difference from the exact Fraunhofer pattern "
-         << difference << " over " << bins << " bins (" << f.stats.diffraction_stats.lobes
-         << " lobes, " << f.stats.render_seconds << " s)");
-    CHECK(bins > 20);
-    CHECK(difference < 0.05);
-    CHECK(f.stats.diffraction_stats.no_exit_point == 0);
+    check_profile(f, 0.04, 0.15, 8, 20);
 }
