@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Compare fsdiff behind one straight edge with the ITU-R P.526 knife-edge loss.
 
-    python3 tools/knife_edge_comparison.py               # the full run (7-14 min on 2 cores)
-    python3 tools/knife_edge_comparison.py --quick       # 1/20 of the samples, ~1.5 min, noisy
+    python3 tools/knife_edge_comparison.py               # the full run (~2 min on 2 cores)
+    python3 tools/knife_edge_comparison.py --quick       # 1/20 of the samples, ~15 s, noisy
     python3 tools/knife_edge_comparison.py --fsdiff build/release/fsdiff --workdir /tmp/ke
 
 Set-up (docs/KNIFE_EDGE.md): a point transmitter (1 W/sr) at (0, 20, -100) m
@@ -30,7 +30,8 @@ as Markdown:
     differences  fsdiff - ITU and fsdiff - exact half-plane, dB,
 
 and, clearly labelled: the same solid as one 8-vertex box (the natural
-mesh; about 12 times slower to render, see docs/KNIFE_EDGE.md) at a few nu,
+mesh; as fast to render since faces are no longer subdivided, see
+docs/KNIFE_EDGE.md) at a few nu,
 a sensitivity run with --sigma-wavelengths 10, and --no-diffraction (the
 shadow must be exactly empty).  The main renders use the same solid cut
 into 30 columns of 20 m (124 welded vertices, closed, outward-facing):
