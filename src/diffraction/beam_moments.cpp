@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "diffraction/aperture.h"
 
@@ -119,17 +121,54 @@ void FaceMoments::add_triangle(const std::array<glm::dvec2, 3>& u) {
     }
 }
 
+namespace {
+
+std::uint64_t bits(double x) {
+    std::uint64_t u = 0;
+    std::memcpy(&u, &x, sizeof u);
+    return u;
+}
+
+// A mix of the endpoints' bits (splitmix64's finaliser over each word).
+std::uint64_t hash_edge(glm::dvec2 a, glm::dvec2 b) {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (const double x : {a.x, a.y, b.x, b.y}) {
+        std::uint64_t z = h ^ bits(x);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        h = z ^ (z >> 31);
+    }
+    return h;
+}
+
+}  // namespace
+
 BeamMoments FaceMoments::total() {
-    const auto less = [](const Edge& p, const Edge& q) {
-        if (p.a.x != q.a.x)
-            return p.a.x < q.a.x;
-        if (p.a.y != q.a.y)
-            return p.a.y < q.a.y;
-        if (p.b.x != q.b.x)
-            return p.b.x < q.b.x;
-        return p.b.y < q.b.y;
-    };
-    std::sort(edges_.begin(), edges_.end(), less);
+    // Net weights per edge in an open-addressing table (keys bitwise: the
+    // same vertices), then the fans of the edges that do not cancel, in
+    // table order (deterministic for a given input).
+    std::size_t capacity = 16;
+    while (capacity < 2 * edges_.size())
+        capacity *= 2;
+    std::vector<std::int64_t> slot(capacity, -1);  // index into edges_ of the slot's first edge
+    for (std::size_t i = 0; i < edges_.size(); ++i) {
+        Edge& e = edges_[i];
+        std::size_t h = static_cast<std::size_t>(hash_edge(e.a, e.b)) & (capacity - 1);
+        while (true) {
+            if (slot[h] < 0) {
+                slot[h] = static_cast<std::int64_t>(i);
+                break;
+            }
+            Edge& first = edges_[static_cast<std::size_t>(slot[h])];
+            if (bits(first.a.x) == bits(e.a.x) && bits(first.a.y) == bits(e.a.y) &&
+                bits(first.b.x) == bits(e.b.x) && bits(first.b.y) == bits(e.b.y)) {
+                first.weight += e.weight;
+                e.weight = 0;
+                break;
+            }
+            h = (h + 1) & (capacity - 1);
+        }
+    }
     Radial r;
     r.sigma = sigma_;
     r.radius = radius_;
@@ -139,21 +178,18 @@ BeamMoments FaceMoments::total() {
     r.amplitude_rim = r.amp_norm * 2.0 * sigma_ * sigma_ * -std::expm1(-y);
     r.moment_rim = r.amp_norm * 8.0 * std::pow(sigma_, 4) * (-std::expm1(-y) - y * std::exp(-y));
     BeamMoments sum;
-    for (std::size_t i = 0; i < edges_.size();) {
-        // Equal keys are bitwise equal endpoints: the same vertices.
-        std::size_t j = i;
-        int weight = 0;
-        for (; j < edges_.size() && !less(edges_[i], edges_[j]); ++j)
-            weight += edges_[j].weight;
-        if (weight != 0) {
-            BeamMoments fan;
-            add_fan(r, edges_[i].a, edges_[i].b, fan);
-            sum.power += weight * fan.power;
-            sum.amplitude += weight * fan.amplitude;
-            for (int c = 0; c < 4; ++c)
-                sum.second_moment[c] += weight * fan.second_moment[c];
-        }
-        i = j;
+    for (const std::int64_t index : slot) {
+        if (index < 0)
+            continue;
+        const Edge& e = edges_[static_cast<std::size_t>(index)];
+        if (e.weight == 0)
+            continue;
+        BeamMoments fan;
+        add_fan(r, e.a, e.b, fan);
+        sum.power += e.weight * fan.power;
+        sum.amplitude += e.weight * fan.amplitude;
+        for (int c = 0; c < 4; ++c)
+            sum.second_moment[c] += e.weight * fan.second_moment[c];
     }
     return sum;
 }
