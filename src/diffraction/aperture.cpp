@@ -92,22 +92,86 @@ struct Builder {
         moments.add_triangle(u);
         for (int i = 0; i < 3; ++i)
             if (piece.silhouette[i])
-                add_edge(piece, i, signed_area > 0.0);
+                add_span(piece, i, signed_area > 0.0);
     }
 
-    // The wave pieces of edge i: its part inside the disc of radius outer, cut into
-    // equal pieces of at most max_edge_over_sigma sigma (the PLA's linear
-    // amplitude along each), at most 2^max_subdivision_depth of them.
-    void add_edge(const Piece& piece, int i, bool counter_clockwise) {
+    // A silhouette (or crease) edge of one face, oriented with the obstacle
+    // on its left, before the collinear edges of a meshed outline are joined.
+    struct Span {
+        glm::dvec2 a, b;  // projected ends, m
+        double za, zb;    // depths at a and b, m
+        glm::dvec2 slope;
+        bool crease;
+        double mask_length;
+    };
+    std::vector<Span> spans{};
+
+    void add_span(const Piece& piece, int i, bool counter_clockwise) {
         // Counter-clockwise in (t, b) puts the outward normal (e_y, -e_x)
         // on the right of e; a clockwise face is walked backwards.
         const int from = counter_clockwise ? i : (i + 1) % 3;
         const int to = counter_clockwise ? (i + 1) % 3 : i;
-        const glm::dvec2 a = project(piece.v[from]), b = project(piece.v[to]);
+        spans.push_back({project(piece.v[from]), project(piece.v[to]), depth(piece.v[from]),
+                         depth(piece.v[to]), piece.slope, piece.crease[i], piece.mask_length[i]});
+    }
+
+    // Joins spans that continue one another (the end of one is bitwise the
+    // start of the next: the same mesh vertex) along one line, on faces of
+    // the same slope, with the same crease flag and mask: a meshed outline
+    // becomes its geometric edges, each then cut into pieces as a whole
+    // rather than mesh edge by mesh edge (a 32 x 32 plate: 109 pieces -> 16).
+    void add_edges() {
+        const auto key = [](glm::dvec2 q) { return std::make_pair(q.x, q.y); };
+        std::map<std::pair<double, double>, std::size_t> starting;
+        for (std::size_t i = 0; i < spans.size(); ++i)
+            starting.emplace(key(spans[i].a), i);
+        const auto continues = [&](const Span& s, const Span& t) {
+            const glm::dvec2 u = s.b - s.a, v = t.b - t.a;
+            const double cross = u.x * v.y - u.y * v.x;
+            return glm::dot(u, v) > 0.0 &&
+                   std::abs(cross) <= 1e-9 * glm::length(u) * glm::length(v) &&
+                   glm::length(s.slope - t.slope) <= 1e-9 && s.crease == t.crease &&
+                   s.mask_length == t.mask_length;
+        };
+        // next[i]: the span continuing span i, if any; has_previous marks chain interiors.
+        std::vector<std::size_t> next(spans.size(), spans.size());
+        std::vector<bool> has_previous(spans.size(), false);
+        for (std::size_t i = 0; i < spans.size(); ++i) {
+            const auto it = starting.find(key(spans[i].b));
+            if (it != starting.end() && it->second != i && !has_previous[it->second] &&
+                continues(spans[i], spans[it->second])) {
+                next[i] = it->second;
+                has_previous[it->second] = true;
+            }
+        }
+        std::vector<bool> done(spans.size(), false);
+        const auto walk = [&](std::size_t first) {
+            Span joined = spans[first];
+            done[first] = true;
+            for (std::size_t j = next[first]; j < spans.size() && !done[j]; j = next[j]) {
+                joined.b = spans[j].b;
+                joined.zb = spans[j].zb;
+                done[j] = true;
+            }
+            add_edge(joined);
+        };
+        for (std::size_t i = 0; i < spans.size(); ++i)
+            if (!has_previous[i])
+                walk(i);
+        for (std::size_t i = 0; i < spans.size(); ++i)
+            if (!done[i])
+                walk(i);  // a closed loop of continuing spans (not expected)
+    }
+
+    // The wave pieces of a joined edge: its part inside the disc of radius
+    // outer, cut into equal pieces of at most max_edge_over_sigma sigma (the
+    // PLA's linear amplitude along each), at most 2^max_subdivision_depth of them.
+    void add_edge(const Span& span) {
+        const glm::dvec2 a = span.a, b = span.b;
         double s0 = 0.0, s1 = 0.0;
         if (!clip_segment_to_disk(a, b, outer, s0, s1))
             return;  // misses the disc, or end-on: carries nothing
-        const double za = depth(piece.v[from]), zb = depth(piece.v[to]);
+        const double za = span.za, zb = span.zb;
         const double inside = (s1 - s0) * glm::length(b - a);
         const double most = std::ldexp(1.0, std::clamp(settings.max_subdivision_depth, 0, 30));
         const int n = static_cast<int>(
@@ -122,10 +186,10 @@ struct Builder {
             e.v = 0.5 * (q0 + q1);
             e.a = amplitude(q0);
             e.b = amplitude(q1);
-            e.mask_length = std::max(piece.mask_length[i], glm::length(e.e));
+            e.mask_length = std::max(span.mask_length, glm::length(e.e));
             e.z = za + 0.5 * (t0 + t1) * (zb - za);
-            e.g = piece.slope;
-            e.crease = piece.crease[i];
+            e.g = span.slope;
+            e.crease = span.crease;
             out.edges.push_back(e);
         }
     }
@@ -281,6 +345,7 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
     chain_mask_lengths(pieces, builder);
     for (const Piece& piece : pieces)
         builder.add(piece);
+    builder.add_edges();
     if (out.edges.empty()) {
         out.triangles.clear();
         return out;

@@ -232,11 +232,24 @@ TEST_CASE("lobe vs exact Fraunhofer integral: the mesh's tessellation does not c
         return test::psi_rectangle(x0, x1, y0, y1, 0.0, 2 * M_PI / kLambda, kSigma, xi);
     };
     const double single = lobe_error(test::facing_grid(1, x0, x1, y0, y1), exact, 0.25, 120);
+    ApertureSettings settings;
+    settings.max_edge_over_sigma = 0.25;
+    const Aperture one =
+        build_aperture(test::facing_grid(1, x0, x1, y0, y1), test_beam(), settings);
     for (int n : {4, 8}) {
         const double e = lobe_error(test::facing_grid(n, x0, x1, y0, y1), exact, 0.25, 120);
         INFO(n << " x " << n << " quads: error " << 100 * e << " % (one quad: " << 100 * single
                << " %)");
         CHECK(std::abs(e - single) < 0.003);
+        // The mesh's collinear outline edges are joined before they are cut
+        // (aperture.cpp, add_edges): the same pieces as the single quad, so
+        // the same field to rounding.
+        const Aperture meshed =
+            build_aperture(test::facing_grid(n, x0, x1, y0, y1), test_beam(), settings);
+        CHECK(meshed.edges.size() == one.edges.size());
+        for (const glm::dvec2 xi : {glm::dvec2(0.06, 0.01), glm::dvec2(-0.1, 0.2)})
+            CHECK(std::abs(lobe_field(meshed, xi) - lobe_field(one, xi)) <
+                  1e-9 * std::abs(lobe_field(one, xi)));
     }
 }
 
