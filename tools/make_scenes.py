@@ -23,7 +23,7 @@ float32 geometry, transforms rounded to 9 decimals):
     slit.gltf + .bin                     optics, lambda = 500 nm: a 6.25 um slit
                                          in an opaque screen, plane-wave light,
                                          far-field irradiance line 2.5 cm behind
-    double_slit.gltf + .bin              the same with two 6.25 um slits 25 um
+    double_slit.gltf + .bin              the same with two 3.125 um slits 12.5 um
                                          apart (centre to centre)
     star_aperture.gltf + .bin            a 5-pointed star hole (radii 30/12 um)
                                          in a 4 cm plate, far-field plane
@@ -930,7 +930,11 @@ OPTICS = {
     "wavelength": 5e-7,
     "thickness": 1e-6,
     "slit_width": 6.25e-6,        # sigma / 2
-    "slit_separation": 25e-6,     # double slit, centre to centre
+    # Double slit: slits sigma / 4 wide, centres sigma apart, where the lobe
+    # is within 3 % of the exact far field (docs/DIFFRACTION.md; slits
+    # sigma / 2 wide and 2 sigma apart are 11.6 % off, their minima moved).
+    "double_slit_width": 3.125e-6,
+    "slit_separation": 12.5e-6,   # double slit, centre to centre
     "screen_box": 0.01,           # each screen box 1 cm x 1 cm (x, y)
     "slit_refine": 2e-4,          # slit screens' faces cut at x, y = +-200 um
     # The plate must shadow the whole 2 cm far-field plane from the plane
@@ -1000,7 +1004,7 @@ def build_slit() -> GltfBuilder:
 
 
 def build_double_slit() -> GltfBuilder:
-    h, c = OPTICS["slit_width"] / 2.0, OPTICS["slit_separation"] / 2.0
+    h, c = OPTICS["double_slit_width"] / 2.0, OPTICS["slit_separation"] / 2.0
     return build_optics("double_slit", slit_screen([(-c - h, -c + h), (c - h, c + h)]),
                         optics_plane((0.01, 0.0005), (200, 1)), SPP_SLIT)
 
@@ -1012,7 +1016,7 @@ def build_star_aperture() -> GltfBuilder:
     return build_optics("star_aperture", solid, optics_plane((0.02, 0.02), (128, 128)), SPP_STAR)
 
 
-SPP_SLIT = 65536
+SPP_SLIT = 1048576
 SPP_STAR = 4096
 
 
