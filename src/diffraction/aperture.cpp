@@ -36,7 +36,6 @@ struct Piece {
 };
 
 struct Builder {
-    const Beam& beam;
     const ApertureSettings& settings;
     Aperture& out;
     double radius;  // footprint radius R_f, m
@@ -313,7 +312,7 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
     out.sigma = beam.sigma_m;
     out.p = beam.p;
     out.footprint_radius = settings.footprint_sigmas * beam.sigma_m;
-    Builder builder{beam, settings, out, out.footprint_radius,
+    Builder builder{settings, out, out.footprint_radius,
                     out.footprint_radius + kEdgeMarginSigmas * beam.sigma_m};
     std::vector<Piece> pieces;
     pieces.reserve(triangles.size());

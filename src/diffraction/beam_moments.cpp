@@ -106,23 +106,6 @@ void add_fan(const Radial& r, glm::dvec2 a, glm::dvec2 b, BeamMoments& m) {
         add_arc(r, a + s1 * e, b, m);
 }
 
-}  // namespace
-
-FaceMoments::FaceMoments(double sigma, double radius) : sigma_(sigma), radius_(radius) {}
-
-void FaceMoments::add_triangle(const std::array<glm::dvec2, 3>& u) {
-    const int orientation = cross(u[1] - u[0], u[2] - u[0]) < 0.0 ? -1 : 1;
-    for (int i = 0; i < 3; ++i) {
-        const glm::dvec2 a = u[i], b = u[(i + 1) % 3];
-        // Stored from the lexicographically smaller end; the weight carries
-        // the direction and the triangle's orientation.
-        const bool forward = a.x < b.x || (a.x == b.x && a.y < b.y);
-        edges_.push_back({forward ? a : b, forward ? b : a, forward ? orientation : -orientation});
-    }
-}
-
-namespace {
-
 std::uint64_t bits(double x) {
     std::uint64_t u = 0;
     std::memcpy(&u, &x, sizeof u);
@@ -142,6 +125,19 @@ std::uint64_t hash_edge(glm::dvec2 a, glm::dvec2 b) {
 }
 
 }  // namespace
+
+FaceMoments::FaceMoments(double sigma, double radius) : sigma_(sigma), radius_(radius) {}
+
+void FaceMoments::add_triangle(const std::array<glm::dvec2, 3>& u) {
+    const int orientation = cross(u[1] - u[0], u[2] - u[0]) < 0.0 ? -1 : 1;
+    for (int i = 0; i < 3; ++i) {
+        const glm::dvec2 a = u[i], b = u[(i + 1) % 3];
+        // Stored from the lexicographically smaller end; the weight carries
+        // the direction and the triangle's orientation.
+        const bool forward = a.x < b.x || (a.x == b.x && a.y < b.y);
+        edges_.push_back({forward ? a : b, forward ? b : a, forward ? orientation : -orientation});
+    }
+}
 
 BeamMoments FaceMoments::total() {
     // Net weights per edge in an open-addressing table (keys bitwise: the

@@ -73,6 +73,7 @@ Lobe::Lobe(Aperture aperture, const LobeSettings& settings)
         return;
     // Per-edge powers P_j (S2.33; S12 = 0 for this mask, lobe_constants.cpp).
     edge_power_.resize(edges.size());
+    proposal_scale_.resize(edges.size());
     alpha1_odds_.resize(edges.size());
     double sum = 0.0, length_weighted = 0.0;
     for (std::size_t j = 0; j < edges.size(); ++j) {
@@ -81,6 +82,7 @@ Lobe::Lobe(Aperture aperture, const LobeSettings& settings)
         const double s = e.mask_length > len ? e.mask_length / len : 1.0;
         const double d2 = std::norm(e.a - e.b), m2 = std::norm(0.5 * (e.a + e.b));
         edge_power_[j] = len * len * (d2 * lobe_constant(1, s) + m2 * lobe_constant(2, s));
+        proposal_scale_[j] = aperture_.k * proposal_length(e, aperture_.sigma);
         const double t1 = d2 * tables::kSquareIntegral[0], t2 = m2 * tables::kSquareIntegral[1];
         alpha1_odds_[j] = t1 + t2 > 0.0 ? t1 / (t1 + t2) : 0.5;
         sum += edge_power_[j];
@@ -140,17 +142,15 @@ double Lobe::eval(glm::dvec2 xi) const {
 double Lobe::mixture_pdf(glm::dvec2 xi) const {
     const CanonicalDistribution& one = CanonicalDistribution::get(1);
     const CanonicalDistribution& two = CanonicalDistribution::get(2);
-    const double k = aperture_.k;
     double p = 0.0;
     for (std::size_t j = 0; j < aperture_.edges.size(); ++j) {
         const double w = edge_cdf_[j + 1] - edge_cdf_[j];
         if (!(w > 0.0))
             continue;
         const glm::dvec2 e = aperture_.edges[j].e;
-        const double scale = k * proposal_length(aperture_.edges[j], aperture_.sigma);  // k L, rad
-        const double len = glm::length(e);
+        const double scale = proposal_scale_[j];  // k L, rad
         const glm::dvec2 zeta =
-            (scale / len) * glm::dvec2(glm::dot(e, xi), e.y * xi.x - e.x * xi.y);
+            (scale / glm::length(e)) * glm::dvec2(glm::dot(e, xi), e.y * xi.x - e.x * xi.y);
         const double q = alpha1_odds_[j];
         const double pz = q * one.pdf(zeta) + (1.0 - q) * two.pdf(zeta);
         p += w * scale * scale * pz;
@@ -182,8 +182,7 @@ LobeSample Lobe::sample(double u_select, glm::dvec2 u) const {
         const glm::dvec2 zeta = CanonicalDistribution::get(term).sample(u);
         const glm::dvec2 e = aperture_.edges[j].e;
         const glm::dvec2 e_hat = e / glm::length(e), m_hat(e_hat.y, -e_hat.x);
-        out.xi = (zeta.x * e_hat + zeta.y * m_hat) /
-                 (aperture_.k * proposal_length(aperture_.edges[j], aperture_.sigma));
+        out.xi = (zeta.x * e_hat + zeta.y * m_hat) / proposal_scale_[j];
     }
     out.pdf = pdf(out.xi);
     if (glm::dot(out.xi, out.xi) < 1.0 && out.pdf > 0.0)

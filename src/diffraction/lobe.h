@@ -112,6 +112,8 @@ class Lobe {
     std::vector<double> edge_cdf_;     ///< edges.size() + 1 entries, P_j / sum P accumulated
     std::vector<double> exit_cdf_;     ///< the same over outline (non-crease) pieces; may be empty
     std::vector<double> alpha1_odds_;  ///< q_j
+    std::vector<double>
+        proposal_scale_;  ///< k L_j of the proposal (lobe.cpp, proposal_length), rad
     double p0_hat_ = 0, d_ = 0, q_ = 0;
 };
 
