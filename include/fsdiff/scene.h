@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "fsdiff/units.h"
+
 namespace fsdiff {
 
 namespace detail {
@@ -22,8 +24,8 @@ struct SceneData;
 /// is optional: a scene file sets some, RenderSettings may override them,
 /// and what is left unset takes the default below.
 struct DiffractionParameters {
-    /// Wavelength, m. The scene gives `wavelength` (m) or `frequency` (Hz,
-    /// lambda = c / f with c = 299 792 458 m/s).
+    /// Wavelength, m. The scene gives `wavelength` (m) or `frequency` (Hz;
+    /// the rule and its bounds: fsdiff/units.h). Default kDefaultWavelength_m.
     std::optional<double> wavelength_m;
     std::optional<double> sigma_wavelengths;      ///< beam sigma / lambda
     std::optional<double> footprint_sigmas;       ///< R_f / sigma
@@ -32,14 +34,12 @@ struct DiffractionParameters {
     std::optional<double> far_field_wavelengths;  ///< minimum arriving segment, in lambda
     std::optional<int> max_diffractions;          ///< per path
 
-    static constexpr double kDefaultWavelength = 550e-9;  ///< m, when neither file nor flag says
     static constexpr double kDefaultSigmaWavelengths = 25;
     static constexpr double kDefaultFootprintSigmas = 3;
     static constexpr double kDefaultMaxEdgeOverSigma = 1;
     static constexpr int kDefaultMaxSubdivisionDepth = 5;
     static constexpr double kDefaultFarFieldWavelengths = 20;
     static constexpr int kDefaultMaxDiffractions = 4;
-    static constexpr double kSpeedOfLight = 299792458.0;  ///< m/s
 
     /// Fields set in `over` replace those of this object.
     DiffractionParameters overridden_by(const DiffractionParameters& over) const;

@@ -434,7 +434,7 @@ std::string report_text(const Report& r) {
     const DiffractionConfig& c = d.config;
     line("wavelength",
          num(c.wavelength_m, 6) + " m (" +
-             num(DiffractionParameters::kSpeedOfLight / c.wavelength_m, 6) + " Hz, " +
+             num(frequency_of_wavelength(c.wavelength_m), 6) + " Hz, " +
              (d.wavelength_from_scene ? "from the scene)"
                                       : "the 550 nm default: the scene sets no wavelength)"));
     line("beam sigma", num(c.sigma_m) + " m (" + num(c.sigma_m / c.wavelength_m) + " wavelengths)");
@@ -513,7 +513,7 @@ Json report_json(const Report& r) {
         dj["meshes"] = s.diffracting_meshes;
         dj["triangles"] = s.diffracting_triangles;
         dj["wavelength_m"] = c.wavelength_m;
-        dj["frequency_hz"] = DiffractionParameters::kSpeedOfLight / c.wavelength_m;
+        dj["frequency_hz"] = frequency_of_wavelength(c.wavelength_m);
         dj["wavelength_source"] = d.wavelength_from_scene ? "scene" : "default";
         dj["sigma_m"] = c.sigma_m;
         dj["sigma_wavelengths"] = c.sigma_m / c.wavelength_m;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "fsdiff/units.h"
 #include "fsdiff/version.h"
 
 namespace fsdiff::cli {
@@ -13,7 +14,6 @@ namespace fsdiff::cli {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586476925286766559;
-constexpr double kSpeedOfLight = 299792458.0;  // m/s, exact
 
 nlohmann::json vec(const glm::dvec3& v) {
     return {v.x, v.y, v.z};
@@ -56,7 +56,7 @@ nlohmann::ordered_json lobe_json(const diffraction::Lobe& lobe, const PatternMet
     j["b"] = vec(a.b);
     j["d"] = vec(a.d);
     j["wavelength_m"] = meta.wavelength_m;
-    j["frequency_hz"] = kSpeedOfLight / meta.wavelength_m;
+    j["frequency_hz"] = frequency_of_wavelength(meta.wavelength_m);
     j["k_rad_per_m"] = kTwoPi / meta.wavelength_m;
     j["sigma_m"] = meta.sigma_m;
     j["sigma_wavelengths"] = meta.sigma_m / meta.wavelength_m;

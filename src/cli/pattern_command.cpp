@@ -88,8 +88,8 @@ Request parse_request(const PatternOptions& o) {
     if (o.wavelength) {
         r.wavelength = parse_positive_number("--wavelength", *o.wavelength, "m");
     } else {
-        r.wavelength = DiffractionParameters::kSpeedOfLight /
-                       parse_positive_number("--frequency", *o.frequency, "Hz");
+        r.wavelength =
+            wavelength_of_frequency(parse_positive_number("--frequency", *o.frequency, "Hz"));
         if (!std::isfinite(r.wavelength))
             usage_error("--frequency", "a frequency whose wavelength c/f is finite", *o.frequency);
     }

@@ -125,12 +125,11 @@ int run_render(const RenderOptions& o, const std::atomic<bool>& cancel) {
             parse_positive_number("--wavelength", *o.wavelength, "m");
     if (o.frequency) {
         const double f = parse_positive_number("--frequency", *o.frequency, "Hz");
-        // The wavelength's bound (1e6 m) as a frequency.
-        if (!(f >= DiffractionParameters::kSpeedOfLight / 1e6))
+        if (!(f >= kMinFrequency_hz))
             usage_error("--frequency",
                         "a frequency of at least 299.792458 Hz (wavelength <= 1e6 m)",
                         *o.frequency);
-        settings.diffraction.wavelength_m = DiffractionParameters::kSpeedOfLight / f;
+        settings.diffraction.wavelength_m = wavelength_of_frequency(f);
     }
     if (o.sigma_wavelengths)
         settings.diffraction.sigma_wavelengths =

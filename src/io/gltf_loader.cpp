@@ -597,16 +597,14 @@ void Loader::visit_node(int node_index, const dmat4& parent, int depth) {
 
 void Loader::read_diffraction_parameters(ExtrasReader& extras) {
     DiffractionParameters& dp = data_->defaults.diffraction;
-    const auto wavelength = extras.get_number("wavelength", 0.0, 1e6, true);
-    // The wavelength's bound (1e6 m) as a frequency: c / 1e6 = 299.8 Hz.
-    const auto frequency =
-        extras.get_number("frequency", DiffractionParameters::kSpeedOfLight / 1e6, 1e20);
+    const auto wavelength = extras.get_number("wavelength", 0.0, kMaxWavelength_m, true);
+    const auto frequency = extras.get_number("frequency", kMinFrequency_hz, kMaxFrequency_hz);
     if (wavelength && frequency)
         fail(extras.path(), "give wavelength or frequency, not both");
     if (wavelength)
         dp.wavelength_m = *wavelength;
     if (frequency)
-        dp.wavelength_m = DiffractionParameters::kSpeedOfLight / *frequency;
+        dp.wavelength_m = wavelength_of_frequency(*frequency);
     dp.sigma_wavelengths = extras.get_number("sigma_wavelengths", 0.0, 1e6, true);
     dp.footprint_sigmas = extras.get_number("footprint_sigmas", 0.0, 100.0, true);
     dp.max_edge_over_sigma = extras.get_number("max_edge_over_sigma", 0.0, 100.0, true);

@@ -30,7 +30,7 @@ void require(bool ok, const char* name, const std::string& expected, double valu
 DiffractionConfig resolve_diffraction(const DiffractionParameters& p) {
     using P = DiffractionParameters;
     DiffractionConfig c;
-    c.wavelength_m = p.wavelength_m.value_or(P::kDefaultWavelength);
+    c.wavelength_m = p.wavelength_m.value_or(kDefaultWavelength_m);
     const double sigma_wavelengths = p.sigma_wavelengths.value_or(P::kDefaultSigmaWavelengths);
     c.aperture.footprint_sigmas = p.footprint_sigmas.value_or(P::kDefaultFootprintSigmas);
     c.aperture.max_edge_over_sigma = p.max_edge_over_sigma.value_or(P::kDefaultMaxEdgeOverSigma);

@@ -20,7 +20,7 @@ using namespace fsdiff;
 
 namespace {
 
-constexpr double kRadioWavelength = DiffractionParameters::kSpeedOfLight / 3.5e9;  // m
+constexpr double kRadioWavelength = wavelength_of_frequency(3.5e9);  // m
 
 // A 20 m x 15 m x 10 m building (x in [-10, 10], y in [0, 15], z in
 // [-5, 5]), a transmitter 40 m in front of it (-z) at 10 m height, and a

@@ -110,7 +110,7 @@ TEST_CASE("settings: material diffraction, frequency, lobe parameters and planes
 
 TEST_CASE("settings: defaults when the scene says nothing", "[diffraction]") {
     const DiffractionConfig c = resolve_diffraction({});
-    CHECK(c.wavelength_m == DiffractionParameters::kDefaultWavelength);
+    CHECK(c.wavelength_m == kDefaultWavelength_m);
     CHECK(c.sigma_m == Approx(25 * 550e-9));
     CHECK(c.aperture.footprint_sigmas == 3);
     CHECK(c.far_field_m == Approx(20 * 550e-9));

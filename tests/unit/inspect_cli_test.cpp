@@ -17,13 +17,13 @@
 #include <string>
 #include <vector>
 
+#include "fsdiff/units.h"
 #include "tests/support/cli_runner.h"
 
 using namespace fsdiff::test;
 
 namespace {
 
-constexpr double kSpeedOfLight = 299792458.0;
 constexpr double kFrequency = 3.5e9;
 
 // The first line of `output` that starts with `start`; empty when none does.
