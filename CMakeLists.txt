@@ -19,44 +19,85 @@ include(Warnings)
 include(Dependencies)
 
 # ---------------------------------------------------------------- libfsdiff
-set(FSDIFF_CORE_SOURCES
-    src/core/version.cpp
-    src/core/warp.cpp
-    src/geometry/embree_scene.cpp
-    src/geometry/edge_adjacency.cpp
-    src/geometry/triangle_distance.cpp
-    src/geometry/footprint_query.cpp
-    src/render/camera.cpp
-    src/render/light.cpp
-    src/render/light_sampler.cpp
-    src/render/scene.cpp
-    src/render/diffraction_vertex.cpp
-    src/render/integrator.cpp
-    src/render/irradiance_plane.cpp
-    src/render/light_tracer.cpp
-    src/render/renderer.cpp
-    src/io/scene_schema.cpp
-    src/io/gltf_loader.cpp
-    src/io/image_io.cpp
-    shaders/lambert.cpp
-    shaders/conductor.cpp
-    shaders/dielectric.cpp
-    shaders/mix.cpp
-    shaders/registry.cpp
-    src/diffraction/edge_wave.cpp
-    src/diffraction/aperture.cpp
-    src/diffraction/beam_moments.cpp
-    src/diffraction/lobe_simd.cpp
-    src/diffraction/canonical_distribution.cpp
-    src/diffraction/lobe.cpp
-    ${CMAKE_CURRENT_BINARY_DIR}/generated/lobe_tables_data.cpp
-)
+# The library is built in layers, one CMake target each (docs/ARCHITECTURE.md):
+#   core -> diffraction, shaders -> geometry -> render -> io -> analysis
+# A layer sees the headers of the layers it links and of include/fsdiff/,
+# and no others: each layer's folder is reachable only through an include
+# root of its own in the build tree (layers/<name>/<name> -> its folder),
+# which only the targets that link the layer get. An include of a layer
+# above (or beside) fails to compile: "No such file or directory".
+include(Layers)
+
+fsdiff_add_layer(core src/core
+    SOURCES src/core/version.cpp src/core/warp.cpp
+    PUBLIC_LINKS glm::glm)
+target_compile_definitions(fsdiff_layer_core PRIVATE FSDIFF_VERSION="${PROJECT_VERSION}")
+
+# Pure: triangles in, lobes out; no Embree, no scene.
+fsdiff_add_layer(diffraction src/diffraction
+    SOURCES src/diffraction/edge_wave.cpp
+            src/diffraction/aperture.cpp
+            src/diffraction/beam_moments.cpp
+            src/diffraction/lobe_simd.cpp
+            src/diffraction/canonical_distribution.cpp
+            src/diffraction/lobe.cpp
+            ${CMAKE_CURRENT_BINARY_DIR}/generated/lobe_tables_data.cpp
+    # Highway: public for the tests, which run the SIMD kernel on every
+    # target (hwy::SetSupportedTargetsForTest); include/ uses no hwy type.
+    PUBLIC_LINKS fsdiff_layer_core fsdiff_hwy)
+
+fsdiff_add_layer(shaders shaders
+    SOURCES shaders/lambert.cpp
+            shaders/conductor.cpp
+            shaders/dielectric.cpp
+            shaders/mix.cpp
+            shaders/registry.cpp
+    PUBLIC_LINKS fsdiff_layer_core)
+
+# Owns Embree: its headers name Embree's handles only as opaque pointers.
+fsdiff_add_layer(geometry src/geometry
+    SOURCES src/geometry/embree_scene.cpp
+            src/geometry/edge_adjacency.cpp
+            src/geometry/triangle_distance.cpp
+            src/geometry/footprint_query.cpp
+    PUBLIC_LINKS fsdiff_layer_core
+    PRIVATE_LINKS embree)
+
+fsdiff_add_layer(render src/render
+    SOURCES src/render/camera.cpp
+            src/render/light.cpp
+            src/render/light_sampler.cpp
+            src/render/scene.cpp
+            src/render/diffraction_vertex.cpp
+            src/render/scatter.cpp
+            src/render/integrator.cpp
+            src/render/irradiance_plane.cpp
+            src/render/sensor.cpp
+            src/render/film.cpp
+            src/render/tile_scheduler.cpp
+            src/render/light_tracer.cpp
+            src/render/renderer.cpp
+    PUBLIC_LINKS fsdiff_layer_diffraction fsdiff_layer_shaders fsdiff_layer_geometry
+    PRIVATE_LINKS TBB::tbb Threads::Threads)
+
+fsdiff_add_layer(io src/io
+    SOURCES src/io/scene_schema.cpp
+            src/io/gltf_loader.cpp
+            src/io/image_io.cpp
+    PUBLIC_LINKS fsdiff_layer_render
+    PRIVATE_LINKS fsdiff_oiio fsdiff_tinygltf)
+
+set(FSDIFF_LAYERS core diffraction shaders geometry render io)
+set(FSDIFF_LAYER_OBJECTS)
+foreach(layer IN LISTS FSDIFF_LAYERS)
+  list(APPEND FSDIFF_LAYER_OBJECTS $<TARGET_OBJECTS:fsdiff_layer_${layer}>)
+endforeach()
 
 # The lobe's sampling tables: generated at build time by a host tool that
 # links the same edge-wave code as the library (tools/make_lobe_tables.cpp).
 add_executable(fsdiff_make_lobe_tables tools/make_lobe_tables.cpp src/diffraction/edge_wave.cpp)
-target_include_directories(fsdiff_make_lobe_tables PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(fsdiff_make_lobe_tables PRIVATE glm::glm)
+target_include_directories(fsdiff_make_lobe_tables PRIVATE ${FSDIFF_LAYER_ROOT}/diffraction)
+target_link_libraries(fsdiff_make_lobe_tables PRIVATE fsdiff_layer_core)
 fsdiff_set_warnings(fsdiff_make_lobe_tables)
 add_custom_command(
     OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/lobe_tables_data.cpp
@@ -68,30 +109,22 @@ add_custom_command(
     COMMENT "Generating the lobe sampling tables"
     VERBATIM)
 
-# One object library compiled once, packaged as the shared and the static
-# libfsdiff; the CLI and the tests link the static one.
-add_library(fsdiff_objects OBJECT ${FSDIFF_CORE_SOURCES})
-set_target_properties(fsdiff_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(fsdiff_objects
-    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-           $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
-           $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(fsdiff_objects PUBLIC embree TBB::tbb glm::glm fsdiff_oiio
-                                            fsdiff_tinygltf Threads::Threads)
-# Highway: public for the tests, which run the SIMD kernel on every target
-# (hwy::SetSupportedTargetsForTest); the include/ headers use no hwy type.
-target_link_libraries(fsdiff_objects PUBLIC fsdiff_hwy)
-target_compile_definitions(fsdiff_objects PRIVATE FSDIFF_VERSION="${PROJECT_VERSION}")
-fsdiff_set_warnings(fsdiff_objects)
-
-add_library(fsdiff_core STATIC $<TARGET_OBJECTS:fsdiff_objects>)
-target_link_libraries(fsdiff_core PUBLIC fsdiff_objects)
+# Every layer's objects, packaged as the shared and the static libfsdiff;
+# the CLI and the tests link the static one.
+add_library(fsdiff_core STATIC ${FSDIFF_LAYER_OBJECTS})
+target_link_libraries(fsdiff_core PUBLIC fsdiff_public_headers
+    PRIVATE embree TBB::tbb glm::glm fsdiff_oiio fsdiff_tinygltf fsdiff_hwy Threads::Threads)
+# What the test binary and the benchmarks see besides the public API: every
+# layer's headers (they test the layers themselves).
+add_library(fsdiff_internal INTERFACE)
+target_link_libraries(fsdiff_internal INTERFACE fsdiff_core fsdiff_layer_io
+    embree TBB::tbb glm::glm fsdiff_hwy Threads::Threads)
 # The shared library is what other programs link (find_package(fsdiff) ->
 # fsdiff::fsdiff). Its public headers use no third-party types, so its
 # dependencies stay private.
-add_library(fsdiff_shared SHARED $<TARGET_OBJECTS:fsdiff_objects>)
-target_link_libraries(fsdiff_shared PRIVATE embree TBB::tbb fsdiff_oiio fsdiff_tinygltf Threads::Threads)
-target_link_libraries(fsdiff_shared PRIVATE fsdiff_hwy)
+add_library(fsdiff_shared SHARED ${FSDIFF_LAYER_OBJECTS})
+target_link_libraries(fsdiff_shared PRIVATE embree TBB::tbb fsdiff_oiio fsdiff_tinygltf
+                                            fsdiff_hwy Threads::Threads)
 target_include_directories(fsdiff_shared PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                 $<INSTALL_INTERFACE:include>)
 target_compile_features(fsdiff_shared PUBLIC cxx_std_17)
@@ -116,7 +149,9 @@ add_executable(fsdiff
     src/cli/disk_integral.cpp
     src/cli/colormap.cpp
 )
-target_link_libraries(fsdiff PRIVATE fsdiff_core CLI11::CLI11)
+# The CLI sees include/fsdiff/ and its own folder only.
+target_include_directories(fsdiff PRIVATE ${FSDIFF_LAYER_ROOT}/cli)
+target_link_libraries(fsdiff PRIVATE fsdiff_core CLI11::CLI11 fsdiff_internal)
 fsdiff_set_warnings(fsdiff)
 install(TARGETS fsdiff RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -168,7 +203,8 @@ if(FSDIFF_BUILD_TESTS)
       tests/render/light_tracing_test.cpp
       tests/render/slit_test.cpp
   )
-  target_link_libraries(fsdiff_tests PRIVATE fsdiff_core Catch2::Catch2)
+  target_include_directories(fsdiff_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${FSDIFF_LAYER_ROOT}/cli)
+  target_link_libraries(fsdiff_tests PRIVATE fsdiff_internal Catch2::Catch2)
   target_compile_definitions(fsdiff_tests PRIVATE
       FSDIFF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       FSDIFF_CLI_PATH="$<TARGET_FILE:fsdiff>")
@@ -182,6 +218,23 @@ if(FSDIFF_BUILD_TESTS)
   # accepts only one -w option.)
   catch_discover_tests(fsdiff_tests TEST_SPEC "~[stat]" EXTRA_ARGS -w NoTests PROPERTIES LABELS unit)
   catch_discover_tests(fsdiff_tests TEST_SPEC "[stat]" EXTRA_ARGS -w NoTests PROPERTIES LABELS stat)
+
+  # The layers are enforced by the build (cmake/CheckLayers.cmake): two probe
+  # sources, built only by that test.
+  add_library(fsdiff_probe_forbidden OBJECT EXCLUDE_FROM_ALL tests/layers/diffraction_includes_render.cpp)
+  target_link_libraries(fsdiff_probe_forbidden PRIVATE fsdiff_layer_diffraction)
+  add_library(fsdiff_probe_allowed OBJECT EXCLUDE_FROM_ALL tests/layers/render_includes_diffraction.cpp)
+  target_link_libraries(fsdiff_probe_allowed PRIVATE fsdiff_layer_render)
+  add_test(NAME layers.a_layer_cannot_include_a_layer_above
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_CURRENT_BINARY_DIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/CheckLayers.cmake)
+  # Every function in src/ and shaders/ within 120 lines (docs/ARCHITECTURE.md).
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  add_test(NAME lint.functions_within_120_lines
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/tools/lint/function_lengths.py
+                   --limit 120 ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
+  set_tests_properties(layers.a_layer_cannot_include_a_layer_above lint.functions_within_120_lines
+                       PROPERTIES LABELS unit)
 
   # A program outside this tree finds the installed library with
   # find_package(fsdiff) and renders with it (examples/minimal). Not in the
@@ -198,10 +251,12 @@ endif()
 # ---------------------------------------------------------------- benchmarks
 if(FSDIFF_BUILD_BENCHMARKS)
   add_executable(fsdiff_bench tools/bench/render_bench.cpp)
-  target_link_libraries(fsdiff_bench PRIVATE fsdiff_core)
+  target_include_directories(fsdiff_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(fsdiff_bench PRIVATE fsdiff_internal)
   fsdiff_set_warnings(fsdiff_bench)
   # Edge-wave evaluation (double reference, float scalar, SIMD) and aperture construction.
   add_executable(fsdiff_lobe_bench tools/bench/lobe_bench.cpp)
-  target_link_libraries(fsdiff_lobe_bench PRIVATE fsdiff_core)
+  target_include_directories(fsdiff_lobe_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(fsdiff_lobe_bench PRIVATE fsdiff_internal)
   fsdiff_set_warnings(fsdiff_lobe_bench)
 endif()

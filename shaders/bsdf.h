@@ -16,8 +16,20 @@
 //    from the back side; opaque shaders then mirror the frame (flip z).
 //    wo.z == 0 exactly (grazing in the tangent plane): opaque shaders
 //    scatter nothing; the dielectric treats it as arriving from outside.
-// Radiance transport only (camera paths); a dielectric includes the 1/eta^2
-// radiance scaling on refraction.
+//  - Weights are for radiance transport: a refraction includes the change
+//    of radiance across the interface, 1 / eta^2, and reports eta (the
+//    ratio n_t / n_i of the medium entered to the one left) so that
+//    importance transport (light tracing) can undo it (render/scatter.h).
+//  - flags() says which kinds of lobe the shader has (BsdfFlags); a shader
+//    whose every lobe is a delta has is_delta().
+//  - reflectance_hint() is the shader's largest albedo (directional-
+//    hemispherical reflectance) away from grazing incidence, in [0, 1]: the
+//    largest component of its colour, 1 for glass. It weighs the choice
+//    between a diffraction lobe and the shader (render/diffraction_vertex.h).
+//
+// A new shader: one file in shaders/ with its class and its make_* function,
+// and one line in the table of shaders/registry.cpp (plus its file in the
+// shaders' source list of CMakeLists.txt).
 #pragma once
 
 #include <memory>
@@ -33,6 +45,16 @@ struct BsdfSample {
     Spectrum weight;  ///< eval(wo, wi) / pdf, or the delta equivalent
     float pdf = 0;    ///< solid-angle density; for delta lobes the discrete probability
     bool delta = false;
+    float eta = 1.0f;  ///< n_t / n_i for a refraction, else 1
+};
+
+/// Kinds of lobe, as bits of Bsdf::flags().
+enum BsdfFlags : unsigned {
+    kBsdfReflection = 1u << 0,    ///< scatters into the hemisphere of wo
+    kBsdfTransmission = 1u << 1,  ///< scatters into the other hemisphere
+    kBsdfDiffuse = 1u << 2,       ///< a lobe spread over the hemisphere
+    kBsdfGlossy = 1u << 3,        ///< a lobe of finite width around a direction
+    kBsdfSpecular = 1u << 4,      ///< a delta lobe (only sample() reaches it)
 };
 
 class Bsdf {
@@ -42,8 +64,12 @@ class Bsdf {
     virtual float pdf(const vec3& wo, const vec3& wi) const = 0;
     /// u: two uniform numbers for the direction; uc: one for a discrete choice.
     virtual std::optional<BsdfSample> sample(const vec3& wo, vec2 u, float uc) const = 0;
-    /// True when every component is a delta lobe (NEE is pointless then).
-    virtual bool is_delta() const = 0;
+    /// BsdfFlags of the shader's lobes.
+    virtual unsigned flags() const = 0;
+    /// The largest albedo away from grazing incidence, in [0, 1] (see above).
+    virtual float reflectance_hint() const = 0;
+    /// True when every lobe is a delta (NEE is pointless then).
+    bool is_delta() const { return (flags() & (kBsdfDiffuse | kBsdfGlossy)) == 0; }
     /// Short name of the model ("lambert", ...), for reports.
     virtual std::string name() const = 0;
 };

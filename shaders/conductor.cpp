@@ -89,7 +89,11 @@ class Conductor final : public Bsdf {
         return BsdfSample{i, weight, density, false};
     }
 
-    bool is_delta() const override { return alpha_ <= kMirrorAlpha; }
+    unsigned flags() const override {
+        return kBsdfReflection | (alpha_ <= kMirrorAlpha ? kBsdfSpecular : kBsdfGlossy);
+    }
+    // Schlick's F rises to 1 only at grazing incidence.
+    float reflectance_hint() const override { return max_component(f0_); }
     std::string name() const override { return "conductor"; }
 
   private:
@@ -171,5 +175,11 @@ std::unique_ptr<Bsdf> make_conductor(const Spectrum& f0, float alpha) {
     }
     return std::make_unique<Conductor>(f0, alpha);
 }
+
+// glTF: a fully metallic material without transmission.
+extern const ShaderRule kConductorRule = {
+    "conductor",
+    [](const MaterialParams& p) { return p.transmission <= 0.0f && p.metallic >= 1.0f; },
+    [](const MaterialParams& p) { return make_conductor(p.base_color, ggx_alpha(p)); }};
 
 }  // namespace fsdiff

@@ -10,8 +10,8 @@
 // tint (1 - F) / (1 - F) / eta_rel^2). eta_rel = n_t / n_i is the ratio of the
 // medium the camera path enters to the one it leaves; 1 / eta_rel^2 is the
 // change of radiance across the interface (L / n^2 is invariant), as the
-// radiance at wo = (n_o / n_wi)^2 * radiance at wi. Only correct for radiance
-// (camera) paths, as bsdf.h states.
+// radiance at wo = (n_o / n_wi)^2 * radiance at wi. The sample reports eta_rel,
+// so that importance transport can undo the factor (bsdf.h).
 #include <cmath>
 #include <string>
 
@@ -59,10 +59,12 @@ class Dielectric final : public Bsdf {
         // the normal part becomes cos_t on the far side of the interface.
         const float side = outside ? 1.0f : -1.0f;
         const vec3 wi = glm::normalize(vec3(-wo.x / eta_rel, -wo.y / eta_rel, -side * cos_t));
-        return BsdfSample{wi, tint_ / (eta_rel * eta_rel), 1.0f - f, true};
+        return BsdfSample{wi, tint_ / (eta_rel * eta_rel), 1.0f - f, true, eta_rel};
     }
 
-    bool is_delta() const override { return true; }
+    unsigned flags() const override { return kBsdfReflection | kBsdfTransmission | kBsdfSpecular; }
+    // Reflection and refraction together carry all of the light.
+    float reflectance_hint() const override { return 1.0f; }
     std::string name() const override { return "dielectric"; }
 
   private:
@@ -79,5 +81,11 @@ std::unique_ptr<Bsdf> make_dielectric(float eta, const Spectrum& tint) {
     }
     return std::make_unique<Dielectric>(eta, tint);
 }
+
+// glTF: any transmission makes the whole surface a smooth dielectric (the
+// transmission fraction and roughness are not modelled).
+extern const ShaderRule kDielectricRule = {
+    "dielectric", [](const MaterialParams& p) { return p.transmission > 0.0f; },
+    [](const MaterialParams& p) { return make_dielectric(p.ior, p.base_color); }};
 
 }  // namespace fsdiff

@@ -38,7 +38,8 @@ class Lambert final : public Bsdf {
         return BsdfSample{wi, albedo_, density, false};
     }
 
-    bool is_delta() const override { return false; }
+    unsigned flags() const override { return kBsdfReflection | kBsdfDiffuse; }
+    float reflectance_hint() const override { return max_component(albedo_); }
     std::string name() const override { return "lambert"; }
 
   private:
@@ -60,5 +61,10 @@ class Lambert final : public Bsdf {
 std::unique_ptr<Bsdf> make_lambert(const Spectrum& albedo) {
     return std::make_unique<Lambert>(albedo);
 }
+
+// glTF: a material with no metal and no transmission.
+extern const ShaderRule kLambertRule = {
+    "lambert", [](const MaterialParams& p) { return p.transmission <= 0.0f && p.metallic <= 0.0f; },
+    [](const MaterialParams& p) { return make_lambert(p.base_color); }};
 
 }  // namespace fsdiff

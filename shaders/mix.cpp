@@ -56,7 +56,10 @@ class Mix final : public Bsdf {
         return s;
     }
 
-    bool is_delta() const override { return a_->is_delta() && b_->is_delta(); }
+    unsigned flags() const override { return a_->flags() | b_->flags(); }
+    float reflectance_hint() const override {
+        return std::max(a_->reflectance_hint(), b_->reflectance_hint());
+    }
     std::string name() const override { return "mix"; }
 
   private:
@@ -76,5 +79,17 @@ std::unique_ptr<Bsdf> make_mix(std::unique_ptr<Bsdf> a, std::unique_ptr<Bsdf> b,
     }
     return std::make_unique<Mix>(std::move(a), std::move(b), weight_b);
 }
+
+// glTF: a partly metallic material (0 < metallic < 1) without transmission:
+// lambert with weight 1 - metallic, conductor with weight metallic.
+extern const ShaderRule kMixRule = {
+    "mix",
+    [](const MaterialParams& p) {
+        return p.transmission <= 0.0f && p.metallic > 0.0f && p.metallic < 1.0f;
+    },
+    [](const MaterialParams& p) {
+        return make_mix(make_lambert(p.base_color), make_conductor(p.base_color, ggx_alpha(p)),
+                        p.metallic);
+    }};
 
 }  // namespace fsdiff

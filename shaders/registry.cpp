@@ -1,21 +1,25 @@
-// Material parameters -> shader, following the mapping documented in
-// registry.h. The individual make_* functions live in their shader's file.
+// The shaders' glTF rules (registry.h), tried in this order; each rule is
+// defined in its shader's file.
 #include "shaders/registry.h"
+
+#include "fsdiff/error.h"
 
 namespace fsdiff {
 
+extern const ShaderRule kDielectricRule, kLambertRule, kConductorRule, kMixRule;
+
+namespace {
+
+// Transmission first: any transmission makes the whole surface glass.
+const ShaderRule* const kRules[] = {&kDielectricRule, &kLambertRule, &kConductorRule, &kMixRule};
+
+}  // namespace
+
 std::unique_ptr<Bsdf> make_bsdf(const MaterialParams& params) {
-    // Any transmission makes the whole surface a smooth dielectric: the
-    // mapping has no partial transmission and ignores roughness for it.
-    if (params.transmission > 0.0f)
-        return make_dielectric(params.ior, params.base_color);
-    const float alpha = sqr(clamp01(params.roughness));
-    if (params.metallic <= 0.0f)
-        return make_lambert(params.base_color);
-    if (params.metallic >= 1.0f)
-        return make_conductor(params.base_color, alpha);
-    return make_mix(make_lambert(params.base_color), make_conductor(params.base_color, alpha),
-                    params.metallic);
+    for (const ShaderRule* rule : kRules)
+        if (rule->accepts(params))
+            return rule->make(params);
+    throw Error(Error::Kind::Input, "no shader models these material parameters");
 }
 
 }  // namespace fsdiff

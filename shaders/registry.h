@@ -1,5 +1,7 @@
-// Builds the shader for a material. Every shader is one file in shaders/;
-// this registry is the one place that maps material parameters to them.
+// Builds the shader for a material. Every shader is one file in shaders/
+// that defines its glTF rule (a ShaderRule: which material parameters it
+// takes, and how it is built from them); registry.cpp lists the rules, one
+// line each, in the order they are tried.
 //
 // Mapping from glTF metallic-roughness (docs/SCENE_FORMAT.md, "Materials"):
 //  - transmission > 0            -> smooth dielectric with the material's ior,
@@ -28,7 +30,20 @@ struct MaterialParams {
     float ior = 1.5f;           ///< (KHR_materials_ior), > 0
 };
 
+/// One shader's part of the glTF mapping above.
+struct ShaderRule {
+    const char* name;                                      ///< Bsdf::name() of what it makes
+    bool (*accepts)(const MaterialParams&);                ///< does it model these parameters?
+    std::unique_ptr<Bsdf> (*make)(const MaterialParams&);  ///< build it (only if accepted)
+};
+
+/// The shader of the first rule (registry.cpp's order) that accepts `params`.
 std::unique_ptr<Bsdf> make_bsdf(const MaterialParams& params);
+
+/// GGX alpha of glTF's perceptual roughness: roughness^2, clamped to [0, 1].
+inline float ggx_alpha(const MaterialParams& params) {
+    return sqr(clamp01(params.roughness));
+}
 
 // The individual models, for tests and for programs that build scenes in C++.
 std::unique_ptr<Bsdf> make_lambert(const Spectrum& albedo);

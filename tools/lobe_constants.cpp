@@ -1,4 +1,4 @@
-// lobe_constants: the lobe normalisation constants of ALGORITHM.md section 5
+// lobe_constants: the lobe normalisation constants of docs/ALGORITHM.md section 5
 // (supplemental S2.34-S2.37), computed independently of src/diffraction.
 //
 //   S1  = int_{R^2} (1 - chi) alpha1^2 d^2zeta,   S2 = int (1 - chi) alpha2^2,

@@ -1,4 +1,4 @@
-// make_lobe_tables: the sampling tables of the diffraction lobe (ALGORITHM.md
+// make_lobe_tables: the sampling tables of the diffraction lobe (docs/ALGORITHM.md
 // section 5), written as a C++ source file on stdout. CMake builds and runs
 // it at build time (target fsdiff_make_lobe_tables -> generated/lobe_tables_data.cpp);
 // it is deterministic, so the tables are reproducible bit for bit.

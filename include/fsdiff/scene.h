@@ -20,7 +20,7 @@ namespace detail {
 struct SceneData;
 }
 
-/// Free-space diffraction parameters (ALGORITHM.md section 8). Every field
+/// Free-space diffraction parameters (docs/ALGORITHM.md section 8). Every field
 /// is optional: a scene file sets some, RenderSettings may override them,
 /// and what is left unset takes the default below.
 struct DiffractionParameters {

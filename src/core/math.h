@@ -18,8 +18,12 @@ using dmat4 = glm::dmat4;
 /// RGB triple of a radiometric quantity; the unit depends on the context.
 using Spectrum = glm::vec3;
 
+// The project's one definition of pi, in float (shading) and in double
+// (the diffraction code, whose phases need double).
 constexpr float kPi = 3.14159265358979323846f;
 constexpr float kInvPi = 0.31830988618379067154f;
+constexpr double kPiD = 3.14159265358979323846;
+constexpr double kTwoPiD = 2.0 * kPiD;
 
 inline float sqr(float x) {
     return x * x;

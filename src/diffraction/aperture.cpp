@@ -9,8 +9,6 @@ namespace fsdiff::diffraction {
 
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586476925286766559;
-
 // Edges and the beam's integrals reach one sigma past the footprint radius,
 // within the triangles the footprint holds. An edge that crosses the
 // footprint would otherwise end where the beam's amplitude is still
@@ -50,7 +48,7 @@ struct Builder {
     // direction, in edge_wave (edge_wave.h).
     double amplitude(glm::dvec2 q) const {
         const double s = out.sigma;
-        return std::exp(-glm::dot(q, q) / (4.0 * s * s)) / std::sqrt(kTwoPi * s * s);
+        return std::exp(-glm::dot(q, q) / (4.0 * s * s)) / std::sqrt(kTwoPiD * s * s);
     }
 
     // Smallest distance from the origin to the projected triangle.
@@ -203,7 +201,7 @@ glm::dvec2 slope_of(const glm::dvec3& n, const Aperture& frame) {
 }
 
 // The mask of a silhouette edge belongs to the whole straight edge it is
-// part of (ALGORITHM.md section 4), and a mesh cuts one straight edge into
+// part of (docs/ALGORITHM.md section 4), and a mesh cuts one straight edge into
 // many triangle edges (a tessellated plate). Silhouette edges that share an
 // endpoint and lie on one line are joined into chains; each edge gets the
 // chain's chord through the footprint disc, the lit part of the geometric
@@ -354,7 +352,7 @@ Aperture build_aperture(const std::vector<FootprintTriangle>& triangles, const B
     for (int i = 0; i < 4; ++i)
         out.second_moment[i] = m.second_moment[i];
     const cdouble integral = m.amplitude;  // sum_t int phi, m
-    out.psi0 = out.k / kTwoPi * integral;
+    out.psi0 = out.k / kTwoPiD * integral;
     if (std::abs(integral) > 0.0)
         for (int i = 0; i < 4; ++i)
             out.inverse_peak_covariance[i] =

@@ -1,7 +1,7 @@
 // The aperture of one interaction: the obstacle inside a Gaussian beam's
 // footprint, projected on the plane orthogonal to the beam, with the
 // silhouette edges that carry the diffracted field cut into pieces small
-// enough for the piecewise-linear approximation (ALGORITHM.md section 3),
+// enough for the piecewise-linear approximation (docs/ALGORITHM.md section 3),
 // and the exact integrals of the beam over the faces (beam_moments.h).
 //
 // Pure geometry and arithmetic: no Embree, no scene. Input triangles are in
@@ -25,26 +25,20 @@
 #include <optional>
 #include <vector>
 
+#include "core/footprint_triangle.h"
 #include "diffraction/edge_wave.h"
 
 namespace fsdiff::diffraction {
 
-/// One triangle of the footprint with what the silhouette test needs to know
-/// about its three neighbours. Edge i runs from v[i] to v[(i + 1) % 3].
-struct FootprintTriangle {
-    std::array<glm::dvec3, 3> v;  ///< world positions, m; CCW = front (normal (v1-v0) x (v2-v0))
-    /// Geometric normal (any length) of the face across edge i; empty for a
-    /// boundary edge. Non-manifold edges (three or more faces) are passed
-    /// as boundary edges: each face then diffracts on its own (docs/DIFFRACTION.md).
-    std::array<std::optional<glm::dvec3>, 3> neighbour_normal;
-};
+/// The obstacle as the aperture takes it (core/footprint_triangle.h).
+using fsdiff::FootprintTriangle;
 
 struct Beam {
     glm::dvec3 p{0.0};            ///< interaction point, world, m
     glm::dvec3 d{0.0, 0.0, 1.0};  ///< unit direction of travel
-    double wavelength_m = 500e-9;
-    double sigma_m = 25 * 500e-9;  ///< std. dev. of the intensity profile, m
-    double k() const { return 6.283185307179586476925286766559 / wavelength_m; }
+    double wavelength_m = 0;      ///< m, > 0: set by the caller (no default of its own)
+    double sigma_m = 0;           ///< std. dev. of the intensity profile, m, > 0
+    double k() const { return kTwoPiD / wavelength_m; }  ///< rad/m
 };
 
 struct ApertureSettings {

@@ -11,8 +11,6 @@ namespace fsdiff::diffraction {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // 8-point Gauss-Legendre on [-1, 1].
 constexpr int kPoints = 8;
 constexpr double kNodes[kPoints] = {-0.9602898564975363, -0.7966664774136268, -0.5255324099163290,
@@ -79,7 +77,7 @@ void add_inside(const Radial& r, glm::dvec2 a, glm::dvec2 b, double t0, double t
             const double w = 0.5 * h * kWeights[i] * c;
             const glm::dvec2 u = a + t * e;
             const Ratios f = ratios(glm::dot(u, u) * inv4s2);
-            m.power += w * f.power * inv4s2 / kPi;
+            m.power += w * f.power * inv4s2 / kPiD;
             m.amplitude += w * r.amp_norm * 0.5 * f.amplitude;
             const double g = w * r.amp_norm * f.moment;
             m.second_moment[0] += g * u.x * u.x;
@@ -168,9 +166,9 @@ BeamMoments FaceMoments::total() {
     Radial r;
     r.sigma = sigma_;
     r.radius = radius_;
-    r.amp_norm = 1.0 / std::sqrt(2.0 * kPi * sigma_ * sigma_);
+    r.amp_norm = 1.0 / std::sqrt(2.0 * kPiD * sigma_ * sigma_);
     const double y = radius_ * radius_ / (4.0 * sigma_ * sigma_);
-    r.power_rim = -std::expm1(-2.0 * y) / (2.0 * kPi);
+    r.power_rim = -std::expm1(-2.0 * y) / (2.0 * kPiD);
     r.amplitude_rim = r.amp_norm * 2.0 * sigma_ * sigma_ * -std::expm1(-y);
     r.moment_rim = r.amp_norm * 8.0 * std::pow(sigma_, 4) * (-std::expm1(-y) - y * std::exp(-y));
     BeamMoments sum;

@@ -1,4 +1,4 @@
-// Sampling one edge's canonical density (ALGORITHM.md section 5) from the
+// Sampling one edge's canonical density (docs/ALGORITHM.md section 5) from the
 // tables of lobe_tables.h: term 1 is f1 = (1 - chi) alpha1^2, term 2 is
 // f2 = (1 - chi) alpha2^2, each normalised over the table's square
 // |zeta_x|, |zeta_y| <= kExtent (dimensionless canonical coordinates).

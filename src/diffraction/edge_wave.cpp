@@ -6,7 +6,6 @@
 namespace fsdiff::diffraction {
 
 namespace {
-constexpr double kTwoPi = 6.283185307179586476925286766559;
 
 // sqrt((1 - exp(-s/6)) / s) for s = |zeta|^2 >= 0: the mask divided by
 // |zeta|, finite at 0 (1/sqrt(6)).
@@ -47,12 +46,12 @@ double cos_minus_sinc_over_x(double x) {
 
 double alpha1(double zx, double zy) {
     const double r2 = zx * zx + zy * zy;
-    return zy / (kTwoPi * r2) * cos_minus_sinc_over_x(zx);
+    return zy / (kTwoPiD * r2) * cos_minus_sinc_over_x(zx);
 }
 
 double alpha2(double zx, double zy) {
     const double r2 = zx * zx + zy * zy;
-    return zy / (kTwoPi * r2) * sinc(0.5 * zx);
+    return zy / (kTwoPiD * r2) * sinc(0.5 * zx);
 }
 
 double depth_phase_factor(glm::dvec2 xi) {
@@ -76,7 +75,7 @@ MaskedAlphas masked_alphas_sloped(double zx, double zy, double mask_scale, doubl
     const double rd = std::min(direct_radius, r);
     const double mask_over_r = rd < r ? std::sqrt(-std::expm1(-(s * rd) * (s * rd) / 6.0)) / r
                                       : s * mask_over_radius((s * r) * (s * r));
-    const double common = (zy / r) * mask_over_r / kTwoPi;  // zeta_y / (2 pi |zeta|^2) * mask
+    const double common = (zy / r) * mask_over_r / kTwoPiD;  // zeta_y / (2 pi |zeta|^2) * mask
     out.alpha1 = common * cos_minus_sinc_over_x(zx);
     out.alpha2 = common * sinc(0.5 * zx);
     return out;

@@ -46,7 +46,7 @@
 //     mask = sqrt(1 - max(chi(s |zeta|), chi(s |zeta'|))),
 // which is the single mask wherever zeta' ~ zeta (near the forward direction). A mask per piece
 // would widen with every subdivision and remove real diffracted light
-// (ALGORITHM.md section 4), so a piece carries the length of its parent.
+// (docs/ALGORITHM.md section 4), so a piece carries the length of its parent.
 //
 // Numerics: alpha1 and alpha2 diverge like 1/|zeta| at zeta = 0 while the
 // mask vanishes like |zeta|; the products are evaluated as one expression
@@ -55,6 +55,8 @@
 #pragma once
 
 #include <complex>
+
+#include "core/math.h"
 
 #include "core/math.h"
 

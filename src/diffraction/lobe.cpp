@@ -11,8 +11,6 @@ namespace fsdiff::diffraction {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 double fract(double x) {
     return x - std::floor(x);
 }
@@ -127,7 +125,7 @@ Lobe::Lobe(Aperture aperture, const LobeSettings& settings)
     const double mean = 0.5 * (a + d), dev = std::hypot(0.5 * (a - d), bb);
     const double l1 = std::max(0.0, mean + dev), l2 = std::max(0.0, mean - dev);
     const double det = (l1 + inv_var) * (l2 + inv_var);
-    p0_hat_ = det > 0.0 ? 2.0 * kPi * std::norm(aperture_.psi0) / std::sqrt(det) : 0.0;
+    p0_hat_ = det > 0.0 ? 2.0 * kPiD * std::norm(aperture_.psi0) / std::sqrt(det) : 0.0;
     p0_hat_ = std::clamp(p0_hat_, 0.0, aperture_.power);
     d_ = (aperture_.power - p0_hat_) / aperture_.power;
     q_ = (aperture_.power - p0_hat_) / sum;
@@ -162,7 +160,7 @@ double Lobe::pdf(glm::dvec2 xi) const {
     if (empty())
         return 0.0;
     const double defensive = settings_.defensive_fraction;
-    const double uniform = glm::dot(xi, xi) < 1.0 ? 1.0 / kPi : 0.0;
+    const double uniform = glm::dot(xi, xi) < 1.0 ? 1.0 / kPiD : 0.0;
     return defensive * uniform + (1.0 - defensive) * mixture_pdf(xi);
 }
 
@@ -172,7 +170,7 @@ LobeSample Lobe::sample(double u_select, glm::dvec2 u) const {
         return out;
     const double defensive = settings_.defensive_fraction;
     if (u_select < defensive) {
-        const double r = std::sqrt(u.x), phi = 2.0 * kPi * u.y;
+        const double r = std::sqrt(u.x), phi = 2.0 * kPiD * u.y;
         out.xi = {r * std::cos(phi), r * std::sin(phi)};
     } else {
         const double v = std::min((u_select - defensive) / (1.0 - defensive), 1.0);

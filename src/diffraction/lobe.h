@@ -1,4 +1,4 @@
-// The free-space diffraction lobe of one interaction (ALGORITHM.md sections
+// The free-space diffraction lobe of one interaction (docs/ALGORITHM.md sections
 // 3-5): the aperture's edge waves with their powers, the 0th-order estimate,
 // and an importance sampler whose pdf is exactly the density it samples.
 //
@@ -22,7 +22,7 @@
 //   dimensionless. int g_xi d^2xi is the true diffracted fraction; D is the
 //   seed's Gaussian estimate of it.
 //
-// The sampler (ALGORITHM.md section 5), a mixture whose pdf is evaluated
+// The sampler (docs/ALGORITHM.md section 5), a mixture whose pdf is evaluated
 // exactly, term by term, with the probabilities it actually uses:
 // - with probability `defensive_fraction`, xi uniform on the unit disk
 //   (pdf 1/pi): keeps the pdf positive wherever the lobe is, including

@@ -25,7 +25,6 @@ constexpr std::size_t kPad = 16;     // floats in the widest x86 vector (AVX-512
 constexpr std::size_t kBlock = 256;  // edges per round of the two passes: 3 KiB of stack scratch
 static_assert(kBlock % kPad == 0, "a block holds whole vectors");
 
-constexpr double kTwoPi = 6.283185307179586476925286766559;
 constexpr float kInvTwoPiF = 0.159154943f;
 // |zeta'|^2 below this is taken as zeta' = 0 (lobe_simd.h); its square
 // root is far above float underflow, so u = s^2 m2 / 6 stays normal.
@@ -104,7 +103,7 @@ HWY_INLINE void PhaseAndShift(const double* HWY_RESTRICT d, std::size_t padded, 
     const double* gx = d + kGx * padded + begin;
     const double* gy = d + kGy * padded + begin;
     const auto vx = hn::Set(dd, xi_x), vy = hn::Set(dd, xi_y), vc = hn::Set(dd, c);
-    const auto two_pi = hn::Set(dd, kTwoPi), inv_two_pi = hn::Set(dd, 1.0 / kTwoPi);
+    const auto two_pi = hn::Set(dd, kTwoPiD), inv_two_pi = hn::Set(dd, 1.0 / kTwoPiD);
     for (std::size_t i = 0; i < n; i += hn::Lanes(dd)) {
         const auto p = hn::NegMulAdd(
             vy, hn::LoadU(dd, kvy + i),
@@ -294,7 +293,7 @@ cdouble LobeSimd::field_scalar(glm::dvec2 xi) const {
     for (std::size_t j = 0; j < count_; ++j) {
         // Pass 1 of the kernel: double.
         const double p = c * d[kZ * n + j] - (xi.x * d[kVx * n + j] + xi.y * d[kVy * n + j]);
-        const float phase = static_cast<float>(p - kTwoPi * std::nearbyint(p / kTwoPi));
+        const float phase = static_cast<float>(p - kTwoPiD * std::nearbyint(p / kTwoPiD));
         const float sx = static_cast<float>(xi.x - c * d[kGx * n + j]);
         const float sy = static_cast<float>(xi.y - c * d[kGy * n + j]);
         // Pass 2: float.

@@ -1,5 +1,5 @@
 // Edge adjacency of a triangle mesh, for the silhouette test of the
-// diffraction lobe (ALGORITHM.md section 3, steps 2-3).
+// diffraction lobe (docs/ALGORITHM.md section 3, steps 2-3).
 //
 // Vertices are welded by exact position first: exporters duplicate a vertex
 // wherever its normal or texture coordinate changes, so an unwelded glTF

@@ -1,5 +1,7 @@
 #include "geometry/embree_scene.h"
 
+#include <embree3/rtcore.h>
+
 #include <cstring>
 #include <string>
 

@@ -1,9 +1,10 @@
 // The Embree BVH over all meshes of a scene and the ray queries on it.
 // geomID of a hit equals the index of its mesh in the mesh list given to
 // build(); primID the triangle index within that mesh.
+//
+// Embree is the geometry layer's own dependency: this header names its
+// handles only as opaque pointers, so no layer above includes Embree.
 #pragma once
-
-#include <embree3/rtcore.h>
 
 #include <limits>
 #include <vector>
@@ -11,14 +12,20 @@
 #include "core/math.h"
 #include "geometry/mesh.h"
 
+struct RTCDeviceTy;
+struct RTCSceneTy;
+
 namespace fsdiff {
+
+/// RayHit::mesh of a ray that hit nothing (Embree's RTC_INVALID_GEOMETRY_ID).
+constexpr unsigned kNoMesh = ~0u;
 
 struct RayHit {
     float t = std::numeric_limits<float>::infinity();  ///< in units of |dir|
-    unsigned mesh = RTC_INVALID_GEOMETRY_ID;
+    unsigned mesh = kNoMesh;
     unsigned triangle = 0;
     float b1 = 0, b2 = 0;  ///< barycentrics of vertices 1 and 2
-    bool valid() const { return mesh != RTC_INVALID_GEOMETRY_ID; }
+    bool valid() const { return mesh != kNoMesh; }
 };
 
 class EmbreeScene {
@@ -38,11 +45,12 @@ class EmbreeScene {
     bool occluded(const vec3& o, const vec3& d,
                   float tfar = std::numeric_limits<float>::infinity()) const;
 
-    RTCScene handle() const { return scene_; }
+    /// Embree's RTCScene, for the geometry layer's own queries.
+    RTCSceneTy* handle() const { return scene_; }
 
   private:
-    RTCDevice device_ = nullptr;
-    RTCScene scene_ = nullptr;
+    RTCDeviceTy* device_ = nullptr;
+    RTCSceneTy* scene_ = nullptr;
 };
 
 }  // namespace fsdiff

@@ -1,5 +1,7 @@
 #include "geometry/footprint_query.h"
 
+#include <embree3/rtcore.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -50,9 +52,9 @@ bool visit(RTCPointQueryFunctionArguments* args) {
 
 }  // namespace
 
-diffraction::FootprintTriangle footprint_triangle(const Mesh& mesh, const EdgeAdjacency& adjacency,
-                                                  std::size_t t) {
-    diffraction::FootprintTriangle ft;
+FootprintTriangle footprint_triangle(const Mesh& mesh, const EdgeAdjacency& adjacency,
+                                     std::size_t t) {
+    FootprintTriangle ft;
     for (int i = 0; i < 3; ++i) {
         ft.v[i] = to_double(mesh.positions[mesh.triangles[t][i]]);
         const int n = adjacency.neighbour[t][i];

@@ -1,4 +1,4 @@
-// The footprint query of the diffraction lobe (ALGORITHM.md section 3,
+// The footprint query of the diffraction lobe (docs/ALGORITHM.md section 3,
 // step 1): every triangle of diffraction-enabled geometry, from every
 // mesh, that meets the footprint, found through Embree's BVH
 // (rtcPointQuery with balls along the beam axis) and tested exactly in
@@ -6,13 +6,12 @@
 //
 // The footprint is the capsule of radius R_f around the beam's axis
 // segment p + s d, |s| <= h (h = kFootprintDepthRadii R_f), not the ball
-// B(p, R_f) of ALGORITHM.md: the aperture is the obstacle's *projection*,
-// clipped to the disc |q| <= R_f, and on a face inclined by theta the ball
-// reaches only R_f cos(theta) in projection (R_f / 2 at 60 degrees). The
-// gathered part would then end inside the beam at an edge that nothing
-// emits (its neighbour is a front face outside the ball): a 60-degree half
-// plane lost 16 % of P_A and changed its lobe by 48 % (docs/DIFFRACTION.md).
-// h = 3 R_f covers the whole disc for faces inclined up to 71.6 degrees.
+// B(p, R_f) of the specification (docs/ALGORITHM.md section 3): the aperture is the obstacle's
+// *projection*, clipped to the disc |q| <= R_f, and on a face inclined by theta the ball reaches
+// only R_f cos(theta) in projection (R_f / 2 at 60 degrees). The gathered part would then end
+// inside the beam at an edge that nothing emits (its neighbour is a front face outside the ball): a
+// 60-degree half plane lost 13 % of P_A (0.362 instead of 0.416) and changed its lobe by 48 %
+// (docs/DIFFRACTION.md). h = 3 R_f covers the whole disc for faces inclined up to 71.6 degrees.
 //
 // The common case is cheap. At construction every triangle edge is
 // classified once: it can be a silhouette for some beam direction only if
@@ -30,7 +29,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "diffraction/aperture.h"
+#include "core/footprint_triangle.h"
 #include "geometry/edge_adjacency.h"
 #include "geometry/embree_scene.h"
 
@@ -44,17 +43,17 @@ struct FootprintHit {
 };
 
 struct FootprintGather {
-    std::vector<diffraction::FootprintTriangle> triangles;  ///< for build_aperture
-    std::vector<FootprintHit> hits;                         ///< the same triangles, by id
-    bool has_candidate_edge = false;  ///< a silhouette candidate edge meets the footprint
+    std::vector<FootprintTriangle> triangles;  ///< for build_aperture
+    std::vector<FootprintHit> hits;            ///< the same triangles, by id
+    bool has_candidate_edge = false;           ///< a silhouette candidate edge meets the footprint
 };
 
 /// Triangle t of `mesh` as the aperture builder takes it: world positions
 /// in double and, per edge, the neighbour's normal from `adjacency`;
 /// boundary and non-manifold edges get none (each face there diffracts on
 /// its own, docs/DIFFRACTION.md).
-diffraction::FootprintTriangle footprint_triangle(const Mesh& mesh, const EdgeAdjacency& adjacency,
-                                                  std::size_t t);
+FootprintTriangle footprint_triangle(const Mesh& mesh, const EdgeAdjacency& adjacency,
+                                     std::size_t t);
 
 class FootprintQuery {
   public:

@@ -249,8 +249,8 @@ void Loader::read_materials() {
         ExtrasReader extras(path_, at + ".extras", m.extras);
         mat.diffraction = extras.get_bool("diffraction").value_or(false);
         extras.reject_unknown_keys();
-        mat.reflectance_hint = p.transmission > 0.0f ? 1.0f : max_component(p.base_color);
         mat.bsdf = make_bsdf(p);
+        mat.reflectance_hint = mat.bsdf->reflectance_hint();
         data_->materials.push_back(std::move(mat));
     }
 }
@@ -455,6 +455,7 @@ void Loader::add_mesh(int mesh_index, const dmat4& world, const std::string& nod
                 detail::Material mat;
                 mat.name = "default";
                 mat.bsdf = make_lambert(Spectrum(0.5f));
+                mat.reflectance_hint = mat.bsdf->reflectance_hint();
                 default_material_ = static_cast<int>(data_->materials.size());
                 data_->materials.push_back(std::move(mat));
             }

@@ -1,4 +1,4 @@
-// Free-space diffraction inside the path tracer (ALGORITHM.md sections 6-7,
+// Free-space diffraction inside the path tracer (docs/ALGORITHM.md sections 6-7,
 // decisions in docs/DIFFRACTION.md, "In the renderer").
 //
 // At a hit on the front face of a diffracting material, the beam is the

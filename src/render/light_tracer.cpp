@@ -4,11 +4,11 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "render/diffraction_vertex.h"
 #include "render/interaction.h"
+#include "render/scatter.h"
 
 namespace fsdiff {
 
@@ -47,83 +47,41 @@ void trace_light_ray(const detail::SceneData& scene, const IntegratorSettings& s
         scene.lights[index]->sample_emission(u_position, u_direction, bounds.center, bounds.radius);
     if (is_black(e.power) || !(pmf > 0.0f))
         return;
-    const Spectrum start = e.power / pmf;
-    Spectrum beta = start;
-    vec3 o = e.o, d = e.d;
-    const DiffractionConfig* diffraction = scene.footprint ? settings.diffraction : nullptr;
-    int diffractions = 0;
+    PathState ray;
+    ray.beta = e.power / pmf;
+    ray.o = e.o;
+    ray.d = e.d;
+    // Russian roulette compares the ray's power with its power at the light.
+    const float start_power = max_component(ray.beta);
     ++counters.camera;
     for (int depth = 0;; ++depth) {
-        const RayHit hit = scene.bvh.intersect(o, d);
+        const RayHit hit = scene.bvh.intersect(ray.o, ray.d);
         std::size_t cell = 0;
         double factor = 0;
-        if (plane.crossing(o, d, hit.t, cell, factor)) {
-            const double value = factor * static_cast<double>(beta.x + beta.y + beta.z) / 3.0;
+        if (plane.crossing(ray.o, ray.d, hit.t, cell, factor)) {
+            const double value =
+                factor * static_cast<double>(ray.beta.x + ray.beta.y + ray.beta.z) / 3.0;
             if (std::isfinite(value))
                 cells[cell] += value;
         }
         if (!hit.valid() || depth >= settings.max_depth)
             break;
         const Interaction it = make_interaction(scene, hit);
-
-        bool diffracted = false;
-        if (diffraction) {
-            diffraction::Lobe lobe;
-            const double p_lobe =
-                choose_lobe(*scene.footprint, *diffraction, *it.material, it.sp.p, it.ng, o, d,
-                            diffractions, lobe, beta, rng, *diffraction_counters);
-            if (p_lobe > 0.0) {
-                const auto t0 = std::chrono::steady_clock::now();
-                const auto exit =
-                    lobe.sample_exit_point(rng.uniform(), {rng.uniform(), rng.uniform()});
-                LobeContinuation next;
-                const bool ok = exit && sample_lobe_direction(lobe, 1.0 / p_lobe, rng, next);
-                diffraction_counters->eval_seconds +=
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                if (!exit)
-                    ++diffraction_counters->no_exit;
-                if (!ok)
-                    break;
-                beta *= next.throughput_factor;
-                o = vec3(*exit);  // off every surface (lobe.h)
-                d = next.d;
-                ++diffraction_counters->diffracted;
-                ++diffractions;
-                diffracted = true;
-            }
-        }
-        if (!diffracted) {
-            // Shaders are used as if symmetric (light_tracer.h).
-            const vec3 wo_local = it.frame.to_local(-d);
-            const vec2 u(rng.uniform(), rng.uniform());
-            const auto bs = it.material->bsdf->sample(wo_local, u, rng.uniform());
-            if (!bs || is_black(bs->weight))
-                break;
-            beta *= bs->weight;
-            d = glm::normalize(it.frame.to_world(bs->wi));
-            o = offset_ray_origin(it.sp, it.ng, d);
-        }
+        if (!scatter(scene, settings, Transport::Importance, it, ray, rng, diffraction_counters,
+                     nullptr))
+            break;
         ++counters.bounce;
-
-        if (depth + 1 >= settings.russian_roulette_depth) {
-            // Relative to the ray's power at the light: the throughput here
-            // is in watts, not a dimensionless factor.
-            const float q = std::min(0.95f, max_component(beta) / max_component(start));
-            if (!(rng.uniform() < q))
-                break;
-            beta /= q;
-        }
+        if (!survive_russian_roulette(settings, depth, start_power, ray, rng))
+            break;
     }
 }
 
 }  // namespace
 
-std::vector<double> trace_light_rays(
-    const detail::SceneData& scene, const IntegratorSettings& settings,
-    const IrradiancePlane& plane, std::uint64_t seed, std::uint64_t rays,
-    const std::function<bool()>& stop,
-    const std::function<void(std::uint64_t, const RayCounters&, const DiffractionCounters&)>&
-        chunk_done) {
+std::vector<double> trace_light_rays(const detail::SceneData& scene,
+                                     const IntegratorSettings& settings,
+                                     const IrradiancePlane& plane, std::uint64_t seed,
+                                     std::uint64_t rays, RenderProgress& progress) {
     // Small enough that a stop is seen within ~1 s at ~1 ms per lobe.
     constexpr std::uint64_t kChunk = 1024;
     const std::uint64_t chunks = (rays + kChunk - 1) / kChunk;
@@ -134,17 +92,17 @@ std::vector<double> trace_light_rays(
         tbb::blocked_range<std::uint64_t>(0, chunks, 1), std::vector<double>(cell_count, 0.0),
         [&](const tbb::blocked_range<std::uint64_t>& range, std::vector<double> acc) {
             for (std::uint64_t chunk = range.begin(); chunk != range.end(); ++chunk) {
-                if (stop())
+                if (progress.stop_requested())
                     return acc;
-                RayCounters ray_counters;
-                DiffractionCounters diffraction_counters;
+                WorkCounters counters;
                 const std::uint64_t end = std::min(rays, (chunk + 1) * kChunk);
                 for (std::uint64_t i = chunk * kChunk; i < end; ++i) {
                     Rng rng = Rng::for_sample(seed, i, 0);
-                    trace_light_ray(scene, settings, plane, bounds, rng, ray_counters,
-                                    &diffraction_counters, acc);
+                    trace_light_ray(scene, settings, plane, bounds, rng, counters.rays,
+                                    &counters.diffraction, acc);
                 }
-                chunk_done(end - chunk * kChunk, ray_counters, diffraction_counters);
+                counters.samples = end - chunk * kChunk;
+                progress.finished(counters);
             }
             return acc;
         },

@@ -25,18 +25,18 @@
 // travelling against the normal: planar irradiance on the front,
 // W m^-2) or P_i / (N A |cos theta|) in whole-sphere mode (both sides:
 // scalar irradiance, W m^-2; its variance grows slowly, logarithmically,
-// with grazing crossings). Shaders are treated as symmetric (the light
-// ray uses the camera ray's sampling weight): exact for Lambert and
-// conductors; refraction into glass misses the radiance factor eta^2.
+// with grazing crossings). Rays scatter by the same step as camera
+// paths (render/scatter.h) in importance transport: a refraction carries
+// power, not radiance, so its weight has no 1 / eta^2.
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <vector>
 
 #include "core/rng.h"
 #include "render/integrator.h"
 #include "render/irradiance_plane.h"
+#include "render/render_progress.h"
 #include "render/scene_data.h"
 
 namespace fsdiff {
@@ -46,14 +46,12 @@ namespace fsdiff {
 /// each ray with its own random stream (seed, ray index), summed by a
 /// reduction whose tree depends only on the number of chunks: the result
 /// is bit-identical for any thread count. Call inside the task arena that
-/// bounds the threads. `stop()` is polled before every chunk (true: return
-/// early, the result incomplete); `chunk_done(rays, ray counters,
-/// diffraction counters)` is called after each, from any worker thread.
-std::vector<double> trace_light_rays(
-    const detail::SceneData& scene, const IntegratorSettings& settings,
-    const IrradiancePlane& plane, std::uint64_t seed, std::uint64_t rays,
-    const std::function<bool()>& stop,
-    const std::function<void(std::uint64_t, const RayCounters&, const DiffractionCounters&)>&
-        chunk_done);
+/// bounds the threads. progress.stop_requested() is polled before every
+/// chunk (true: return early, the result incomplete); each finished chunk
+/// is reported to progress.finished() (its samples are light rays).
+std::vector<double> trace_light_rays(const detail::SceneData& scene,
+                                     const IntegratorSettings& settings,
+                                     const IrradiancePlane& plane, std::uint64_t seed,
+                                     std::uint64_t rays, RenderProgress& progress);
 
 }  // namespace fsdiff

@@ -26,9 +26,9 @@ struct Material {
     /// extras.fsdiff.diffraction: hits on this material's front faces build a
     /// free-space diffraction lobe (render/diffraction_vertex.h).
     bool diffraction = false;
-    /// Largest directional-hemispherical reflectance the shader can have
-    /// (max of baseColorFactor; 1 for glass): weighs the choice between the
-    /// lobe and the shader at a diffracting hit.
+    /// The shader's Bsdf::reflectance_hint() (set with the shader; tests may
+    /// override it): weighs the choice between the lobe and the shader at a
+    /// diffracting hit.
     float reflectance_hint = 1.0f;
 };
 

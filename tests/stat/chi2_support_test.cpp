@@ -19,8 +19,6 @@ using namespace fsdiff;
 
 namespace {
 
-constexpr double kPiD = 3.14159265358979323846;
-
 vec2 next2(Rng& rng) {
     return vec2(rng.uniform(), rng.uniform());
 }

@@ -23,7 +23,6 @@ using namespace fsdiff::diffraction;
 
 namespace {
 
-constexpr double kPiD = 3.14159265358979323846;
 constexpr double kFamilyAlpha = 0.01;
 constexpr int kConfigurations = 4;
 constexpr int kRegions = 6 * 8;  // coarse polar regions of the weighted-histogram test

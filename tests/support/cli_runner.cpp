@@ -5,10 +5,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <filesystem>
 #include <stdexcept>
-#include <thread>
 
 namespace fsdiff::test {
 
@@ -70,11 +68,18 @@ CliResult run_cli(const std::vector<std::string>& args) {
     return finish(spawn(args));
 }
 
-CliResult run_cli_interrupted(const std::vector<std::string>& args, double delay_seconds) {
+CliResult run_cli_interrupted(const std::vector<std::string>& args, const std::string& marker) {
     const Child child = spawn(args);
-    std::this_thread::sleep_for(std::chrono::duration<double>(delay_seconds));
-    kill(child.pid, SIGINT);
-    return finish(child);
+    std::string seen;
+    char buf[4096];
+    ssize_t n;
+    while (seen.find(marker) == std::string::npos && (n = read(child.out_fd, buf, sizeof buf)) > 0)
+        seen.append(buf, static_cast<std::size_t>(n));
+    if (seen.find(marker) != std::string::npos)
+        kill(child.pid, SIGINT);
+    CliResult r = finish(child);
+    r.output = seen + r.output;
+    return r;
 }
 
 std::string temp_dir(const std::string& name) {

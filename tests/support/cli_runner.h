@@ -14,8 +14,13 @@ struct CliResult {
 /// Runs `fsdiff ARGS...` (no shell: arguments are passed as they are).
 CliResult run_cli(const std::vector<std::string>& args);
 
-/// Starts `fsdiff ARGS...`, sends SIGINT after `delay_seconds`, waits.
-CliResult run_cli_interrupted(const std::vector<std::string>& args, double delay_seconds);
+/// Starts `fsdiff ARGS...`, sends SIGINT as soon as its output contains
+/// `marker` (an event that says the run is under way, e.g. the progress
+/// bar's "%"), and waits for it to end. No clock is involved: on a loaded
+/// machine the signal still arrives after the marker, never before the
+/// program could handle it. If the output ends without the marker, no
+/// signal is sent.
+CliResult run_cli_interrupted(const std::vector<std::string>& args, const std::string& marker);
 
 /// A fresh empty directory under the build's temporary area.
 std::string temp_dir(const std::string& name);

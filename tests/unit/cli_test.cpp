@@ -106,9 +106,12 @@ TEST_CASE("cli: the scene's camera is selectable by name", "[cli]") {
 TEST_CASE("cli: Ctrl-C stops the render cleanly and writes nothing", "[cli]") {
     const std::string dir = temp_dir("cli_interrupt");
     const std::string exr = dir + "/out.exr";
-    const CliResult r = run_cli_interrupted({"render", source_path("scenes/cornell_box.gltf"), "-o",
-                                             exr, "--spp", "100000", "--resolution", "64x64"},
-                                            1.0);
+    // The progress bar's first "%" is drawn after the first tile: the
+    // render is running and the handler is installed.
+    const CliResult r =
+        run_cli_interrupted({"render", source_path("scenes/cornell_box.gltf"), "-o", exr, "--spp",
+                             "100000", "--resolution", "64x64", "--progress"},
+                            "%");
     INFO(r.output);
     CHECK(r.exit_code == 130);
     CHECK(r.output.find("interrupted") != std::string::npos);

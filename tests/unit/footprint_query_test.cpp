@@ -8,6 +8,7 @@
 #include <set>
 
 #include "core/rng.h"
+#include "diffraction/aperture.h"
 #include "geometry/footprint_query.h"
 #include "geometry/triangle_distance.h"
 
@@ -177,8 +178,9 @@ TEST_CASE("footprint query: an inclined half plane is gathered over the whole pr
           "[geometry]") {
     // A half plane inclined by 60 degrees to the beam, finely tessellated:
     // the capsule gathers everything whose projection meets the disc, so the
-    // aperture equals that of all triangles; the ball B(p, R_f) of
-    // ALGORITHM.md reaches only R_f cos 60 in projection and loses power.
+    // aperture equals that of all triangles; the specification's ball
+    // B(p, R_f) (docs/ALGORITHM.md section 3) reaches only R_f cos 60 in projection and loses
+    // power.
     const double sigma = 1.0, lambda = sigma / 25, rf = 3 * sigma;
     const float c60 = 0.5f, s60 = 0.8660254f;
     Mesh plane;

@@ -1,5 +1,5 @@
-// Reciprocity of the lobe (ALGORITHM.md section 6: "measure the asymmetry
-// on a simple case and report it"). A path tracer builds the lobe with d =
+// Reciprocity of the lobe (docs/ALGORITHM.md section 6: the asymmetry is
+// measured on simple cases and reported). A path tracer builds the lobe with d =
 // the direction its own ray arrives in, a light tracer with the light's: for
 // the two to agree, the lobe per unit solid angle from w_i into w_o,
 // g_w(w_o | d = w_i) = g_xi cos(theta_o), must equal g_w(-w_i | d = -w_o).

@@ -16,8 +16,6 @@ using namespace fsdiff::diffraction;
 
 namespace {
 
-constexpr double kPiD = 3.14159265358979323846;
-
 // Plates at sigma = 25 lambda for the tests of the powers.
 std::vector<std::pair<const char*, std::vector<FootprintTriangle>>> plates() {
     const double s = 25 * 500e-9;
@@ -164,7 +162,7 @@ TEST_CASE("lobe: P0_hat is the integral of the Gaussian 0th-order estimate (B.14
 }
 
 TEST_CASE("lobe: D against the quadrature of g (a report, not a bound)", "[diffraction]") {
-    // ALGORITHM.md section 4: int g_xi d^2xi is the true diffracted fraction;
+    // docs/ALGORITHM.md section 4: int g_xi d^2xi is the true diffracted fraction;
     // D is the seed's estimate of it. This prints both (docs/DIFFRACTION.md
     // has the table); the checks are sanity bounds only, not accuracy claims.
     for (const auto& [name, tris] : plates()) {

@@ -20,7 +20,6 @@ using namespace fsdiff;
 
 namespace {
 
-constexpr double kPiD = 3.14159265358979323846;
 constexpr double kDeg = kPiD / 180.0;
 
 double sq(double x) {

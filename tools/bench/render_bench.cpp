@@ -47,7 +47,7 @@ double raw_rays_per_second(const detail::SceneData& scene, int threads, std::siz
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::size_t valid = 0;
     for (unsigned h : hits)
-        valid += h != RTC_INVALID_GEOMETRY_ID;
+        valid += h != kNoMesh;
     std::fprintf(stderr, "  raw: %zu rays, %.1f %% hit\n", count,
                  100.0 * static_cast<double>(valid) / static_cast<double>(count));
     return static_cast<double>(count) / s;

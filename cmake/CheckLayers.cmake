@@ -1,0 +1,21 @@
+# A test (ctest: layers.*) that the include paths enforce the layers: a
+# source of the diffraction layer that includes a render header must fail
+# with that header missing, and a render source that includes the layers
+# below must compile. Run as
+#   cmake -DBUILD_DIR=<build dir> -P CheckLayers.cmake
+foreach(probe fsdiff_probe_allowed fsdiff_probe_forbidden)
+  execute_process(COMMAND ${CMAKE_COMMAND} --build ${BUILD_DIR} --target ${probe}
+                  RESULT_VARIABLE result_${probe} OUTPUT_VARIABLE out_${probe}
+                  ERROR_VARIABLE out_${probe})
+endforeach()
+if(NOT result_fsdiff_probe_allowed EQUAL 0)
+  message(FATAL_ERROR "render including lower layers did not compile:\n${out_fsdiff_probe_allowed}")
+endif()
+if(result_fsdiff_probe_forbidden EQUAL 0)
+  message(FATAL_ERROR "diffraction including render compiled: the layers are not enforced")
+endif()
+if(NOT out_fsdiff_probe_forbidden MATCHES "render/integrator.h: No such file")
+  message(FATAL_ERROR "diffraction including render failed, but not for the missing "
+                      "include:\n${out_fsdiff_probe_forbidden}")
+endif()
+message(STATUS "layers enforced: diffraction cannot include render; render includes the layers below")

@@ -1,0 +1,73 @@
+// What the drivers of a render (render/tile_scheduler.h, the light tracer)
+// share across worker threads: the caller's cancel flag and progress
+// callback (fsdiff/render.h RenderControl), and the counters summed over
+// finished work items.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+
+#include "fsdiff/render.h"
+#include "render/diffraction_vertex.h"
+#include "render/integrator.h"
+
+namespace fsdiff {
+
+/// One work item's counters (a tile's sample range, a chunk of light rays).
+struct WorkCounters {
+    RayCounters rays;
+    DiffractionCounters diffraction;
+    std::uint64_t invalid = 0;  ///< NaN or infinite samples dropped
+    std::uint64_t samples = 0;  ///< pixel samples or light rays done
+};
+
+class RenderProgress {
+  public:
+    /// `total`: pixel samples or light rays the render will do.
+    RenderProgress(const RenderControl* control, std::uint64_t total)
+        : control_(control), total_(total) {}
+
+    /// True once the caller asked to stop or a driver stopped (then stays true).
+    bool stop_requested() {
+        if (!stopped_.load(std::memory_order_relaxed) && control_ && control_->cancel &&
+            control_->cancel->load(std::memory_order_relaxed))
+            stopped_ = true;
+        return stopped_.load(std::memory_order_relaxed);
+    }
+    /// A driver left work unfinished.
+    void stop() { stopped_ = true; }
+    bool stopped() const { return stopped_.load(); }
+
+    /// Adds a finished item's counters and reports progress (serialised).
+    void finished(const WorkCounters& c) {
+        camera_rays_ += c.rays.camera;
+        bounce_rays_ += c.rays.bounce;
+        shadow_rays_ += c.rays.shadow;
+        invalid_ += c.invalid;
+        std::lock_guard<std::mutex> lock(mutex_);
+        c.diffraction.add_to(diffraction_);
+        if (control_ && control_->progress)
+            control_->progress(done_ += c.samples, total_);
+    }
+
+    /// Totals, once every worker has finished.
+    void totals(RenderStats& stats) const {
+        stats.camera_rays = camera_rays_;
+        stats.bounce_rays = bounce_rays_;
+        stats.shadow_rays = shadow_rays_;
+        stats.invalid_samples = invalid_;
+        stats.diffraction_stats = diffraction_;
+    }
+
+  private:
+    const RenderControl* control_;
+    std::uint64_t total_;
+    std::atomic<bool> stopped_{false};
+    std::atomic<std::uint64_t> camera_rays_{0}, bounce_rays_{0}, shadow_rays_{0}, invalid_{0};
+    std::mutex mutex_;
+    std::uint64_t done_ = 0;  // under mutex_
+    DiffractionStats diffraction_;
+};
+
+}  // namespace fsdiff

@@ -1,0 +1,86 @@
+#include "render/scatter.h"
+
+#include <chrono>
+
+#include "render/diffraction_vertex.h"
+
+namespace fsdiff {
+
+namespace {
+
+// Through the lobe taken with probability 1 / scale: an exit point, the
+// vertex's next-event estimation there, then a lobe direction.
+bool scatter_through_lobe(const diffraction::Lobe& lobe, double scale, PathState& path, Rng& rng,
+                          DiffractionCounters& dc, VertexLighting* lighting) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto exit = lobe.sample_exit_point(rng.uniform(), {rng.uniform(), rng.uniform()});
+    if (!exit) {
+        ++dc.no_exit;
+        return false;
+    }
+    const vec3 x(*exit);
+    if (lighting)
+        lighting->at_lobe_exit(lobe, x, scale, path);
+    LobeContinuation next;
+    const bool ok = sample_lobe_direction(lobe, scale, rng, next);
+    dc.eval_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!ok)
+        return false;
+    path.beta *= next.throughput_factor;
+    path.specular = false;
+    path.prev_pdf = next.pdf;
+    path.prev_p = x;
+    path.o = x;  // off every surface: outside the projected obstacle (lobe.h)
+    path.d = next.d;
+    ++path.diffractions;
+    ++dc.diffracted;
+    return true;
+}
+
+bool scatter_at_surface(const Interaction& it, Transport mode, PathState& path, Rng& rng,
+                        VertexLighting* lighting) {
+    const Bsdf& bsdf = *it.material->bsdf;
+    const vec3 wo_local = it.frame.to_local(-path.d);
+    if (lighting)
+        lighting->at_surface(it, wo_local, path);
+    const vec2 u(rng.uniform(), rng.uniform());
+    const auto bs = bsdf.sample(wo_local, u, rng.uniform());
+    if (!bs || is_black(bs->weight))
+        return false;
+    path.beta *= mode == Transport::Importance ? bs->weight * sqr(bs->eta) : bs->weight;
+    path.specular = bs->delta;
+    path.prev_pdf = bs->pdf;
+    path.prev_p = it.sp.p;
+    path.d = glm::normalize(it.frame.to_world(bs->wi));
+    path.o = offset_ray_origin(it.sp, it.ng, path.d);
+    return true;
+}
+
+}  // namespace
+
+bool scatter(const detail::SceneData& scene, const IntegratorSettings& settings, Transport mode,
+             const Interaction& it, PathState& path, Rng& rng, DiffractionCounters* dc,
+             VertexLighting* lighting) {
+    if (scene.footprint && settings.diffraction) {
+        diffraction::Lobe lobe;
+        const double p_lobe =
+            choose_lobe(*scene.footprint, *settings.diffraction, *it.material, it.sp.p, it.ng,
+                        path.o, path.d, path.diffractions, lobe, path.beta, rng, *dc);
+        if (p_lobe > 0.0)
+            return scatter_through_lobe(lobe, 1.0 / p_lobe, path, rng, *dc, lighting);
+    }
+    return scatter_at_surface(it, mode, path, rng, lighting);
+}
+
+bool survive_russian_roulette(const IntegratorSettings& settings, int depth, float reference,
+                              PathState& path, Rng& rng) {
+    if (depth + 1 < settings.russian_roulette_depth)
+        return true;
+    const float q = std::min(0.95f, max_component(path.beta) / reference);
+    if (!(rng.uniform() < q))
+        return false;
+    path.beta /= q;
+    return true;
+}
+
+}  // namespace fsdiff

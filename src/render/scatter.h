@@ -1,0 +1,79 @@
+// One scattering event of a path, shared by the path tracer (radiance
+// transport, paths from a sensor) and the light tracer (importance
+// transport, rays from the lights): the choice between the diffraction
+// lobe and the surface's shader (render/diffraction_vertex.h), the lobe's
+// exit point, and the sampled continuation.
+//
+// The path's throughput `beta` is dimensionless in radiance transport and
+// in watts in importance transport (a light ray's power). Next-event
+// estimation is the caller's (only the path tracer has it): scatter() calls
+// it at the vertex after the exit point and before the continuation is
+// drawn, so both transports consume random numbers in the same order.
+//
+// Transport modes differ only where a shader is not symmetric: a refraction
+// changes radiance by 1 / eta^2 (a shader's sample weight includes it,
+// shaders/bsdf.h), importance not, so in importance transport the weight is
+// multiplied by eta^2 again. Lobes are used as they are in both modes (their
+// measured reciprocity: docs/ALGORITHM.md section 6).
+#pragma once
+
+#include "core/math.h"
+#include "core/rng.h"
+#include "diffraction/lobe.h"
+#include "render/integrator.h"
+#include "render/interaction.h"
+#include "render/scene_data.h"
+#include "shaders/bsdf.h"
+
+namespace fsdiff {
+
+struct DiffractionCounters;
+
+enum class Transport {
+    Radiance,    ///< paths from a sensor; beta is dimensionless
+    Importance,  ///< rays from a light; beta is in W
+};
+
+/// The path's state between vertices.
+struct PathState {
+    vec3 o{0.0f}, d{0.0f};  ///< the next ray: origin (world, m) and unit direction
+    Spectrum beta{1.0f};    ///< throughput
+    bool specular = true;   ///< the ray was chosen by a delta lobe (or is the sensor's ray)
+    float prev_pdf = 0.0f;  ///< its density per unit solid angle, for MIS at emission it hits
+    vec3 prev_p{0.0f};      ///< where it was chosen
+    int diffractions = 0;   ///< lobes the path has passed through
+};
+
+/// Next-event estimation at the vertex scatter() is at; each function adds
+/// its estimate itself (times path.beta) and may use random numbers.
+class VertexLighting {
+  public:
+    /// At a lobe's exit point x: `scale` = 1 / P(lobe chosen).
+    virtual void at_lobe_exit(const diffraction::Lobe& lobe, const vec3& x, double scale,
+                              const PathState& path) = 0;
+    /// At a surface: wo_local is -path.d in the shading frame of `it`.
+    virtual void at_surface(const Interaction& it, const vec3& wo_local, const PathState& path) = 0;
+
+  protected:
+    ~VertexLighting() = default;
+};
+
+/// Scatters the path at the hit `it` of its ray (path.o, path.d): through a
+/// lobe when diffraction is on and chooses one, else through the shader;
+/// updates `path` to the next ray. `lighting` may be null (no next-event
+/// estimation), `dc` when settings.diffraction is. Returns false when the
+/// path ends here (absorbed, no exit point, a sample that carries nothing).
+bool scatter(const detail::SceneData& scene, const IntegratorSettings& settings, Transport mode,
+             const Interaction& it, PathState& path, Rng& rng, DiffractionCounters* dc,
+             VertexLighting* lighting);
+
+/// Russian roulette after the path's (depth + 1)-th scattering event: from
+/// settings.russian_roulette_depth on, the path survives with probability
+/// q = min(0.95, max(beta) / reference) and beta is divided by q
+/// (`reference`: 1 in radiance transport, the ray's start power in
+/// importance transport, where beta is in watts). Returns false when the
+/// path ends.
+bool survive_russian_roulette(const IntegratorSettings& settings, int depth, float reference,
+                              PathState& path, Rng& rng);
+
+}  // namespace fsdiff
