@@ -3,6 +3,7 @@
 // estimators of the same irradiance, direct and one-bounce light, in both
 // plane modes; and its determinism across thread counts.
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "fsdiff/render.h"
 #include "render/light.h"
@@ -78,4 +79,41 @@ TEST_CASE("light tracing: the same image for any thread count", "[render]") {
     CHECK(one.pixels == two.pixels);
     CHECK(one.pixels == three.pixels);
     CHECK(render_plane(*scene, 64, 10, 2).pixels != one.pixels);
+}
+
+// A light ray carries power, not radiance: entering glass at normal
+// incidence it keeps (1 - F) of it, with no 1 / eta^2 (that factor is the
+// radiance's, shaders/bsdf.h; render/scatter.h undoes it in importance
+// transport). A directional light of irradiance E0 shines straight down on
+// a glass block; a planar irradiance plane inside it, parallel to the top
+// face, receives E = (1 - F) E0 with F = ((eta - 1) / (eta + 1))^2 = 0.04 for
+// eta = 1.5. max_depth = 1 stops each ray at the bottom face, so light
+// reflected inside the block does not come back (it would add F^2 (1 - F)).
+// Paths from the cells cannot see this light at all (delta light behind a
+// delta interface): light tracing is the only estimator.
+TEST_CASE("light tracing into glass carries power: E = (1 - F) E0, no 1 / eta^2", "[render]") {
+    test::SceneBuilder b;
+    const float eta = 1.5f, e0 = 3.0f;  // e0: W m^-2
+    const int glass = b.material(make_dielectric(eta, Spectrum(1.0f)));
+    b.box_solid(vec3(-5, -5, -2), vec3(5, 5, 0), glass);
+    b.data().lights.push_back(make_directional_light(vec3(0, 0, -1), Spectrum(e0)));
+    IrradiancePlaneDesc& plane =
+        b.irradiance_plane("under_glass", {0, 0, -0.5}, {0, 0, 1}, {0, 1, 0}, {2, 2}, {8, 8});
+    plane.hemisphere = true;
+    plane.light_tracing = true;
+    const auto scene = b.build();
+    RenderSettings s;
+    s.irradiance_plane = "under_glass";
+    s.spp = 1 << 14;  // x 64 cells: 2^20 rays, about 1 in 40 crosses the plane
+    s.max_depth = 1;
+    s.seed = 3;
+    const Image image = render(*scene, s);
+    const RunningStats cells = test::region_stats(image, 0, 0, 8, 8, 0);
+    const double n = eta;
+    const double f = std::pow((n - 1.0) / (n + 1.0), 2.0);
+    const double expected = (1.0 - f) * static_cast<double>(e0);
+    INFO("E = " << cells.mean() << " +- " << cells.std_error() << " W m^-2, expected " << expected
+                << " (with 1 / eta^2: " << expected / (n * n) << ")");
+    CHECK(t_test(cells, expected).p_value > 0.001);
+    CHECK(cells.std_error() < 0.01 * expected);
 }

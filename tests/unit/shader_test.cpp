@@ -572,3 +572,44 @@ TEST_CASE("no NaN or Inf at grazing angles", "[shader]") {
         CHECK(bad == 0);
     }
 }
+
+TEST_CASE("shaders state their lobes, their reflectance hint and a refraction's eta", "[shader]") {
+    const Spectrum base(0.9f, 0.5f, 0.2f);
+    const auto lambert = make_lambert(base);
+    CHECK(lambert->flags() == (kBsdfReflection | kBsdfDiffuse));
+    CHECK_FALSE(lambert->is_delta());
+    CHECK(lambert->reflectance_hint() == 0.9f);
+
+    const auto rough = make_conductor(base, 0.3f), mirror = make_conductor(base, 0.0f);
+    CHECK(rough->flags() == (kBsdfReflection | kBsdfGlossy));
+    CHECK(mirror->flags() == (kBsdfReflection | kBsdfSpecular));
+    CHECK_FALSE(rough->is_delta());
+    CHECK(mirror->is_delta());
+    CHECK(rough->reflectance_hint() == 0.9f);
+
+    const auto glass = make_dielectric(1.5f, Spectrum(1.0f));
+    CHECK(glass->flags() == (kBsdfReflection | kBsdfTransmission | kBsdfSpecular));
+    CHECK(glass->is_delta());
+    CHECK(glass->reflectance_hint() == 1.0f);
+    // Entering (wo outside, uc above F = 0.04: refraction): eta = n_t / n_i,
+    // and the radiance weight carries 1 / eta^2; leaving: the inverse.
+    const auto in = glass->sample(vec3(0, 0, 1), vec2(0.5f), 0.5f);
+    REQUIRE(in);
+    CHECK(in->eta == Approx(1.5f));
+    CHECK(in->weight.x == Approx(1.0f / 2.25f));
+    const auto out = glass->sample(vec3(0, 0, -1), vec2(0.5f), 0.5f);
+    REQUIRE(out);
+    CHECK(out->eta == Approx(1.0f / 1.5f));
+    CHECK(out->weight.x == Approx(2.25f));
+    // Reflection keeps eta = 1.
+    const auto back = glass->sample(vec3(0, 0, 1), vec2(0.5f), 0.0f);
+    REQUIRE(back);
+    CHECK(back->eta == 1.0f);
+
+    // A mix has the union of its parts' lobes; it is a delta only if both are.
+    const auto blend = make_mix(make_lambert(base), make_conductor(base, 0.0f), 0.5f);
+    CHECK(blend->flags() == (kBsdfReflection | kBsdfDiffuse | kBsdfSpecular));
+    CHECK_FALSE(blend->is_delta());
+    CHECK(make_mix(make_conductor(base, 0.0f), make_dielectric(1.5f, base), 0.5f)->is_delta());
+    CHECK(blend->reflectance_hint() == 0.9f);
+}
