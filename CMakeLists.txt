@@ -38,6 +38,8 @@ set(FSDIFF_CORE_SOURCES
     src/io/scene_schema.cpp
     src/io/gltf_loader.cpp
     src/io/image_io.cpp
+    src/io/db_preview.cpp
+    src/io/render_stats_json.cpp
     shaders/lambert.cpp
     shaders/conductor.cpp
     shaders/dielectric.cpp
@@ -49,6 +51,13 @@ set(FSDIFF_CORE_SOURCES
     src/diffraction/lobe_simd.cpp
     src/diffraction/canonical_distribution.cpp
     src/diffraction/lobe.cpp
+    src/analysis/pattern_footprint.cpp
+    src/analysis/pattern.cpp
+    src/analysis/pattern_json.cpp
+    src/analysis/disk_integral.cpp
+    src/analysis/scene_report.cpp
+    src/analysis/scene_report_text.cpp
+    src/analysis/scene_report_json.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/generated/lobe_tables_data.cpp
 )
 
@@ -111,10 +120,6 @@ add_executable(fsdiff
     src/cli/output_paths.cpp
     src/cli/pattern_command.cpp
     src/cli/inspect_command.cpp
-    src/cli/footprint_gather.cpp
-    src/cli/lobe_report.cpp
-    src/cli/disk_integral.cpp
-    src/cli/colormap.cpp
 )
 target_link_libraries(fsdiff PRIVATE fsdiff_core CLI11::CLI11)
 fsdiff_set_warnings(fsdiff)
@@ -145,7 +150,8 @@ if(FSDIFF_BUILD_TESTS)
       tests/unit/cli_test.cpp
       tests/unit/pattern_cli_test.cpp
       tests/unit/inspect_cli_test.cpp
-      src/cli/footprint_gather.cpp
+      tests/unit/pattern_api_test.cpp
+      tests/unit/inspect_api_test.cpp
       tests/unit/bad_input_test.cpp
       tests/unit/image_io_test.cpp
       tests/unit/determinism_test.cpp

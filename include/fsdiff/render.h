@@ -75,6 +75,14 @@ struct RenderStats {
     std::uint64_t rays() const { return camera_rays + bounce_rays + shadow_rays; }
 };
 
+/// The `fsdiff render --stats` object as JSON text (indented by 2, with a
+/// final newline): the version, `scene_name` as the caller gave it, the
+/// image size, spp, depth, threads, the seconds of each phase, the rays by
+/// kind, the samples, with diffraction the wavelength, the lobe counters
+/// and their times, the invalid samples, and samples and rays per second
+/// of the render phase.
+std::string render_stats_json(const RenderStats& stats, const std::string& scene_name);
+
 /// Lets a caller watch and stop a render from another thread.
 struct RenderControl {
     /// Called from worker threads (serialised) with finished/total pixel

@@ -1,9 +1,5 @@
-// `fsdiff inspect`: what a scene holds (geometry, edges, materials, lights,
-// sensors) and which effects a render of it will simulate, and why
-// (ALGORITHM.md section 7). For diffraction it compares the lobe's angular
-// width, about 0.65 lambda / e (S2.28) for the scene's typical silhouette
-// edge length e, with the angular resolution of each sensor (README.md,
-// "fsdiff inspect").
+// `fsdiff inspect`: the report of fsdiff/inspect.h on stdout, optionally
+// also as JSON (README.md, "fsdiff inspect").
 #pragma once
 
 #include <CLI/CLI.hpp>

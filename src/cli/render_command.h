@@ -6,25 +6,25 @@
 #include <optional>
 #include <string>
 
+#include "fsdiff/render.h"
+
 namespace fsdiff::cli {
 
+/// The options CLI11 can check itself go straight into `settings` (spp,
+/// depth, threads, camera, irradiance plane, --no-diffraction); the others
+/// are parsed by run_render.
 struct RenderOptions {
     std::string scene;
     std::string output;
-    std::optional<int> spp, max_depth;
-    int threads = 0;
+    RenderSettings settings;
     std::string seed = "0";
     std::string resolution;
-    std::string camera;
     std::string preview, stats;
     float exposure = 0.0f;
     bool quiet = false, progress = false;
     // Diffraction (docs/SCENE_FORMAT.md): override the scene's settings.
     std::optional<std::string> wavelength, frequency, sigma_wavelengths;
-    bool no_diffraction = false;
-    // Irradiance planes: render this one instead of a camera; --preview
-    // then shows 10 log10(E / (1 W m^-2)) over --db-range.
-    std::string irradiance_plane;
+    /// The dB range of an irradiance plane's preview (10 log10(E / (1 W m^-2))).
     std::optional<std::string> db_range;
 };
 

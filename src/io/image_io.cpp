@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include "fsdiff/error.h"
@@ -48,6 +49,28 @@ void check_output_path(const std::string& path) {
                     path + ": cannot write: directory " + dir.string() + " is not writable");
     if (fs::is_directory(p, ec))
         throw Error(Error::Kind::Runtime, path + ": cannot write: is a directory");
+}
+
+namespace {
+std::string canonical(const std::string& path) {
+    return fs::weakly_canonical(fs::absolute(path)).string();
+}
+}  // namespace
+
+void check_outputs_distinct(const std::vector<std::string>& outputs,
+                            const std::vector<std::string>& inputs) {
+    for (std::size_t i = 0; i < outputs.size(); ++i) {
+        const std::string c = canonical(outputs[i]);
+        for (const auto& in : inputs)
+            if (c == canonical(in))
+                throw Error(Error::Kind::Usage,
+                            outputs[i] +
+                                ": output path is an input of the scene; refusing to overwrite it");
+        for (std::size_t j = 0; j < i; ++j)
+            if (c == canonical(outputs[j]))
+                throw Error(Error::Kind::Usage,
+                            outputs[i] + ": the same file is given for two outputs");
+    }
 }
 
 namespace {
@@ -106,6 +129,14 @@ void write_png_file(const Image& image, float exposure_stops, const std::string&
 void write_png_preview(const Image& image, const std::string& path, float exposure_stops) {
     write_atomically(
         path, [&](const std::string& tmp) { write_png_file(image, exposure_stops, path, tmp); });
+}
+
+void write_text_file(const std::string& text, const std::string& format_name,
+                     const std::string& file) {
+    std::ofstream f(file);
+    f << text;
+    if (!f.flush())
+        throw Error(Error::Kind::Runtime, format_name + ": cannot write");
 }
 
 StagedOutputs::~StagedOutputs() {

@@ -1,5 +1,5 @@
-// `fsdiff pattern` end to end (src/cli/pattern_command.cpp), and the
-// footprint gather it uses (src/cli/footprint_gather.h).
+// `fsdiff pattern` end to end (src/cli/pattern_command.cpp; the library
+// side, fsdiff/pattern.h, in pattern_api_test.cpp).
 //
 // The scene is tests/inputs/valid_small.gltf: a 2 m quad in the plane
 // y = 0 (x, z in [-1, 1], front normal +y, two triangles sharing the
@@ -15,10 +15,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cli/footprint_gather.h"
 #include "diffraction/lobe.h"
 #include "fsdiff/image_io.h"
-#include "geometry/triangle_distance.h"
 #include "tests/support/cli_runner.h"
 #include "tests/support/stats.h"
 
@@ -98,50 +96,6 @@ std::size_t lines_of(const std::string& text) {
 }
 
 }  // namespace
-
-TEST_CASE("pattern: the footprint gather keeps exactly the triangles that meet the footprint",
-          "[pattern]") {
-    const glm::dvec3 kAxis(0, -1, 0);
-    // Distance to a triangle against a dense barycentric sampling of it.
-    const glm::dvec3 a(0, 0, 0), b(1, 0, 0), c(0.2, 1, 0.3);
-    for (const glm::dvec3 p :
-         {glm::dvec3(0.3, 0.3, 0.5), glm::dvec3(-1, -1, 0), glm::dvec3(2, 0.1, 0),
-          glm::dvec3(0.5, -0.5, 0.1), glm::dvec3(0.1, 2, -1), glm::dvec3(0.3, 0.2, 0.0)}) {
-        double best = 1e300;
-        const int n = 400;
-        for (int i = 0; i <= n; ++i)
-            for (int j = 0; i + j <= n; ++j) {
-                const glm::dvec3 q = a + (double(i) / n) * (b - a) + (double(j) / n) * (c - a);
-                best = std::min(best, glm::dot(p - q, p - q));
-            }
-        const double exact = fsdiff::squared_distance_to_triangle(p, a, b, c);
-        CHECK(exact <= best + 1e-15);
-        CHECK(std::sqrt(best) - std::sqrt(exact) < 4e-3);  // the sampling's spacing
-    }
-    // The quad of valid_small: the ball at the middle of edge x = 1 holds
-    // only the triangle with that edge; its diagonal has the other as neighbour.
-    Mesh quad;
-    quad.positions = {vec3(-1, 0, 1), vec3(1, 0, 1), vec3(1, 0, -1), vec3(-1, 0, -1)};
-    quad.triangles = {glm::uvec3(0, 1, 2), glm::uvec3(0, 2, 3)};
-    const cli::Footprint f = cli::gather_footprint({quad}, kPoint, kAxis, 0.075, 0.0);
-    REQUIRE(f.triangles.size() == 1);
-    CHECK(f.meshes == 1);
-    CHECK(f.triangles[0].v[1] == glm::dvec3(1, 0, 1));
-    CHECK_FALSE(f.triangles[0].neighbour_normal[0].has_value());
-    CHECK_FALSE(f.triangles[0].neighbour_normal[1].has_value());
-    REQUIRE(f.triangles[0].neighbour_normal[2].has_value());
-    CHECK(*f.triangles[0].neighbour_normal[2] == glm::dvec3(0, 4, 0));
-    // A ball just reaching the diagonal (distance 1/sqrt(2)) takes both.
-    CHECK(cli::gather_footprint({quad}, kPoint, kAxis, 0.7072, 0.0).triangles.size() == 2);
-    CHECK(cli::gather_footprint({quad}, kPoint, kAxis, 0.7071, 0.0).triangles.size() == 1);
-    CHECK(cli::gather_footprint({quad}, glm::dvec3(0, 10, 0), kAxis, 0.075, 0.0).triangles.empty());
-    // The capsule: from 10 m above the quad, an axis of half-length 10.1 m
-    // along -y reaches it; 9.9 m does not.
-    CHECK(cli::gather_footprint({quad}, glm::dvec3(0.9, 10, 0.9), kAxis, 0.075, 10.1)
-              .triangles.size() == 1);
-    CHECK(cli::gather_footprint({quad}, glm::dvec3(0.9, 10, 0.9), kAxis, 0.075, 9.9)
-              .triangles.empty());
-}
 
 TEST_CASE("pattern: a plate half covering the footprint", "[pattern][cli]") {
     const std::string dir = temp_dir("pattern_plate");

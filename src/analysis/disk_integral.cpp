@@ -1,4 +1,4 @@
-#include "cli/disk_integral.h"
+#include "analysis/disk_integral.h"
 
 #include <tbb/parallel_for.h>
 
@@ -7,7 +7,7 @@
 #include <numeric>
 #include <vector>
 
-namespace fsdiff::cli {
+namespace fsdiff::analysis {
 
 namespace {
 
@@ -118,4 +118,4 @@ DiskIntegral integrate_over_disk(const diffraction::Lobe& lobe) {
     return out;
 }
 
-}  // namespace fsdiff::cli
+}  // namespace fsdiff::analysis

@@ -1,14 +1,14 @@
-#include "cli/colormap.h"
-
-#include "cli/parse.h"
-
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
-namespace fsdiff::cli {
+#include "core/math.h"
+#include "fsdiff/pattern.h"
+#include "fsdiff/preview.h"
+
+namespace fsdiff {
 
 namespace {
 
@@ -89,8 +89,8 @@ std::string label(double db, int decimals) {
     return buf;
 }
 
-}  // namespace
-
+// Cubehelix with start 0.5, rotations -1.5, hue 1, gamma 1: display
+// (sRGB-encoded) RGB in [0, 1] from black at x = 0 to white at x = 1.
 glm::dvec3 cubehelix(double x) {
     x = std::clamp(x, 0.0, 1.0);
     const double start = 0.5, rotations = -1.5, hue = 1.0;
@@ -102,22 +102,22 @@ glm::dvec3 cubehelix(double x) {
                       0.0, 1.0);
 }
 
-DbRange default_db_range(const Image& values) {
+}  // namespace
+
+double peak_value(const Image& values) {
     double peak = 0.0;
     for (int y = 0; y < values.height; ++y)
         for (int x = 0; x < values.width; ++x)
             peak = std::max(peak, static_cast<double>(values.at(x, y, 0)));
+    return peak;
+}
+
+DbRange default_db_range(const Image& values) {
+    const double peak = peak_value(values);
     if (!(peak > 0.0))
         return {-60.0, 0.0};
     const double hi = to_db(peak);
     return {hi - 60.0, hi};
-}
-
-DbRange parse_db_range(const std::string& option, const std::string& text) {
-    const std::vector<double> v = parse_list(option, text, 2, "LO,HI in dB with LO < HI");
-    if (!(v[0] < v[1]))
-        usage_error(option, "LO,HI in dB with LO < HI", text);
-    return DbRange{v[0], v[1]};
 }
 
 Image db_preview(const Image& values, double extent, const DbRange& range) {
@@ -151,9 +151,8 @@ Image db_preview(const Image& values, double extent, const DbRange& range) {
     };
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
-            const double step_xi = 2.0 * extent / nx;
-            const double xi_x = -extent + (i + 0.5) * step_xi, xi_y = extent - (j + 0.5) * step_xi;
-            const bool evanescent = extent > 0.0 && xi_x * xi_x + xi_y * xi_y >= 1.0;
+            const std::array<double, 2> xi = pattern_pixel_xi(i, j, extent, nx);
+            const bool evanescent = extent > 0.0 && xi[0] * xi[0] + xi[1] * xi[1] >= 1.0;
             const glm::dvec3 colour = colour_of(to_db(values.at(i, j, 0)));
             for (int y = 0; y < block; ++y)
                 for (int x = 0; x < block; ++x) {
@@ -187,4 +186,4 @@ Image db_preview(const Image& values, double extent, const DbRange& range) {
     return img;
 }
 
-}  // namespace fsdiff::cli
+}  // namespace fsdiff
