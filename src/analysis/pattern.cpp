@@ -43,8 +43,8 @@ std::string format_number(double v) {
     return buf;
 }
 
-diffraction::Lobe build_lobe(const detail::SceneData& scene, const PatternBeam& beam,
-                             std::size_t& footprint_triangles) {
+diffraction::Lobe lobe_of_beam(const detail::SceneData& scene, const PatternBeam& beam,
+                               std::size_t& footprint_triangles) {
     if (!beam_is_representable(beam.wavelength_m, beam.sigma_m))
         throw Error(Error::Kind::Usage,
                     "pattern: expected a beam with finite k and sigma > 0, got "
@@ -71,7 +71,7 @@ struct Pattern::Impl {
     std::size_t footprint_triangles = 0;
     diffraction::Lobe lobe;
     Impl(const detail::SceneData& scene, const PatternBeam& b)
-        : beam(b), lobe(build_lobe(scene, b, footprint_triangles)) {}
+        : beam(b), lobe(lobe_of_beam(scene, b, footprint_triangles)) {}
 };
 
 std::optional<std::array<double, 3>> unit_direction(const std::array<double, 3>& v) {

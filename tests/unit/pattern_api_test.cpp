@@ -1,8 +1,10 @@
 // The pattern of one beam through the public API (include/fsdiff/pattern.h),
 // against a lobe built here from a brute-force gather of the footprint, and
 // against what `fsdiff pattern` writes for the same beam.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -91,13 +93,6 @@ void check_against_brute_force(const Scene& scene, const PatternBeam& beam) {
         CHECK(pattern.eval(xi) == lobe.eval({xi[0], xi[1]}));
 }
 
-std::string metadata(const Image& image, const std::string& key) {
-    for (const auto& [k, v] : image.metadata)
-        if (k == key)
-            return v;
-    return "(none)";
-}
-
 }  // namespace
 
 TEST_CASE("pattern api: the README's beam, as `fsdiff pattern` writes it", "[pattern][cli]") {
@@ -147,9 +142,17 @@ TEST_CASE("pattern api: the README's beam, as `fsdiff pattern` writes it", "[pat
             total += static_cast<double>(want);
         }
     CHECK(total > 0);
-    CHECK(metadata(written, "fsdiff:D") == metadata(image, "fsdiff:D"));
-    CHECK(metadata(written, "fsdiff:scene") == scene_path);
-    CHECK(metadata(image, "fsdiff:dir") == "0,-1,0");
+    // Every attribute of the API's image is in the file (with OpenEXR's own).
+    const auto holds = [](const Image& im, const std::string& key, const std::string& value) {
+        return std::count(im.metadata.begin(), im.metadata.end(), std::pair(key, value)) == 1;
+    };
+    for (const auto& [key, value] : image.metadata)
+        CHECK(holds(written, key, value));
+    CHECK(holds(image, "fsdiff:scene", scene_path));
+    CHECK(holds(image, "fsdiff:dir", "0,-1,0"));
+    char d_text[32];  // D to all digits
+    std::snprintf(d_text, sizeof d_text, "%.17g", pattern.diffracted_ratio());
+    CHECK(holds(image, "fsdiff:D", d_text));
 }
 
 TEST_CASE("pattern api: the exact distance of the footprint test", "[pattern]") {
