@@ -19,8 +19,6 @@ namespace fsdiff {
 
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586476925286766559;
-
 glm::dvec3 to_glm(const std::array<double, 3>& v) {
     return {v[0], v[1], v[2]};
 }
@@ -83,7 +81,9 @@ std::optional<std::array<double, 3>> unit_direction(const std::array<double, 3>&
 }
 
 bool beam_is_representable(double wavelength_m, double sigma_m) {
-    return std::isfinite(sigma_m * 4.0) && sigma_m > 0.0 && std::isfinite(kTwoPi / wavelength_m);
+    diffraction::Beam beam;
+    beam.wavelength_m = wavelength_m;
+    return std::isfinite(sigma_m * 4.0) && sigma_m > 0.0 && std::isfinite(beam.k());
 }
 
 double default_pattern_extent(double sigma_wavelengths) {

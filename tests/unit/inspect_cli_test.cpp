@@ -198,7 +198,7 @@ TEST_CASE("inspect: a diffracting box at 3.5 GHz", "[inspect][cli]") {
           "diffracting mesh 'box/0': 12 triangles, 8 welded vertices, 18 edges, 0 boundary, 0 "
           "non-manifold, 12 feature, 0 inconsistent winding");
 
-    const double lambda = fsdiff::kSpeedOfLight / kFrequency;  // 0.0857 m
+    const double lambda = fsdiff::wavelength_of_frequency(kFrequency);  // 0.0857 m
     const std::string wavelength = value_of(r.output, "wavelength");
     CHECK(std::stod(wavelength) == Approx(lambda).epsilon(1e-5));
     CHECK(wavelength.find("3.5e+09 Hz, from the scene") != std::string::npos);
