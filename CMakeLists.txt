@@ -20,7 +20,7 @@ include(Dependencies)
 
 # ---------------------------------------------------------------- libfsdiff
 # The library is built in layers, one CMake target each (docs/ARCHITECTURE.md):
-#   core -> diffraction, shaders -> geometry -> render -> io -> analysis
+#   core -> diffraction, shaders -> geometry -> render -> io, analysis
 # A layer sees the headers of the layers it links and of include/fsdiff/,
 # and no others: each layer's folder is reachable only through an include
 # root of its own in the build tree (layers/<name>/<name> -> its folder),
@@ -84,10 +84,25 @@ fsdiff_add_layer(io src/io
     SOURCES src/io/scene_schema.cpp
             src/io/gltf_loader.cpp
             src/io/image_io.cpp
+            src/io/db_preview.cpp
+            src/io/render_stats_json.cpp
     PUBLIC_LINKS fsdiff_layer_render
     PRIVATE_LINKS fsdiff_oiio fsdiff_tinygltf)
 
-set(FSDIFF_LAYERS core diffraction shaders geometry render io)
+# What the library computes about a scene without rendering it: the lobe of
+# one beam (fsdiff/pattern.h) and the scene report (fsdiff/inspect.h).
+fsdiff_add_layer(analysis src/analysis
+    SOURCES src/analysis/pattern_footprint.cpp
+            src/analysis/pattern.cpp
+            src/analysis/pattern_json.cpp
+            src/analysis/disk_integral.cpp
+            src/analysis/scene_report.cpp
+            src/analysis/scene_report_text.cpp
+            src/analysis/scene_report_json.cpp
+    PUBLIC_LINKS fsdiff_layer_render
+    PRIVATE_LINKS TBB::tbb fsdiff_tinygltf)
+
+set(FSDIFF_LAYERS core diffraction shaders geometry render io analysis)
 set(FSDIFF_LAYER_OBJECTS)
 foreach(layer IN LISTS FSDIFF_LAYERS)
   list(APPEND FSDIFF_LAYER_OBJECTS $<TARGET_OBJECTS:fsdiff_layer_${layer}>)
@@ -117,7 +132,7 @@ target_link_libraries(fsdiff_core PUBLIC fsdiff_public_headers
 # What the test binary and the benchmarks see besides the public API: every
 # layer's headers (they test the layers themselves).
 add_library(fsdiff_internal INTERFACE)
-target_link_libraries(fsdiff_internal INTERFACE fsdiff_core fsdiff_layer_io
+target_link_libraries(fsdiff_internal INTERFACE fsdiff_core fsdiff_layer_io fsdiff_layer_analysis
     embree TBB::tbb glm::glm fsdiff_hwy Threads::Threads)
 # The shared library is what other programs link (find_package(fsdiff) ->
 # fsdiff::fsdiff). Its public headers use no third-party types, so its
@@ -144,14 +159,10 @@ add_executable(fsdiff
     src/cli/output_paths.cpp
     src/cli/pattern_command.cpp
     src/cli/inspect_command.cpp
-    src/cli/footprint_gather.cpp
-    src/cli/lobe_report.cpp
-    src/cli/disk_integral.cpp
-    src/cli/colormap.cpp
 )
 # The CLI sees include/fsdiff/ and its own folder only.
 target_include_directories(fsdiff PRIVATE ${FSDIFF_LAYER_ROOT}/cli)
-target_link_libraries(fsdiff PRIVATE fsdiff_core CLI11::CLI11 fsdiff_internal)
+target_link_libraries(fsdiff PRIVATE fsdiff_core CLI11::CLI11)
 fsdiff_set_warnings(fsdiff)
 install(TARGETS fsdiff RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -180,7 +191,8 @@ if(FSDIFF_BUILD_TESTS)
       tests/unit/cli_test.cpp
       tests/unit/pattern_cli_test.cpp
       tests/unit/inspect_cli_test.cpp
-      src/cli/footprint_gather.cpp
+      tests/unit/pattern_api_test.cpp
+      tests/unit/inspect_api_test.cpp
       tests/unit/bad_input_test.cpp
       tests/unit/image_io_test.cpp
       tests/unit/determinism_test.cpp
@@ -203,7 +215,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/render/light_tracing_test.cpp
       tests/render/slit_test.cpp
   )
-  target_include_directories(fsdiff_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${FSDIFF_LAYER_ROOT}/cli)
+  target_include_directories(fsdiff_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(fsdiff_tests PRIVATE fsdiff_internal Catch2::Catch2)
   target_compile_definitions(fsdiff_tests PRIVATE
       FSDIFF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
@@ -225,6 +237,9 @@ if(FSDIFF_BUILD_TESTS)
   target_link_libraries(fsdiff_probe_forbidden PRIVATE fsdiff_layer_diffraction)
   add_library(fsdiff_probe_allowed OBJECT EXCLUDE_FROM_ALL tests/layers/render_includes_diffraction.cpp)
   target_link_libraries(fsdiff_probe_allowed PRIVATE fsdiff_layer_render)
+  add_library(fsdiff_probe_cli OBJECT EXCLUDE_FROM_ALL tests/layers/cli_includes_render.cpp)
+  target_include_directories(fsdiff_probe_cli PRIVATE ${FSDIFF_LAYER_ROOT}/cli)
+  target_link_libraries(fsdiff_probe_cli PRIVATE fsdiff_core)
   add_test(NAME layers.a_layer_cannot_include_a_layer_above
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_CURRENT_BINARY_DIR}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/CheckLayers.cmake)

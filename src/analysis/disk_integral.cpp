@@ -1,4 +1,4 @@
-#include "cli/disk_integral.h"
+#include "analysis/disk_integral.h"
 
 #include <tbb/parallel_for.h>
 
@@ -7,11 +7,10 @@
 #include <numeric>
 #include <vector>
 
-namespace fsdiff::cli {
+namespace fsdiff::analysis {
 
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586476925286766559;
 constexpr int kInitialRadii = 16, kInitialAngles = 32;
 constexpr std::size_t kBudget = 1000000;  // evaluations
 constexpr double kRelativeTolerance = 1e-3;
@@ -69,7 +68,7 @@ DiskIntegral integrate_over_disk(const diffraction::Lobe& lobe) {
         for (int j = 0; j < kInitialAngles; ++j)
             cells[static_cast<std::size_t>(i) * kInitialAngles + j] =
                 make_cell(f, u_max * i / kInitialRadii, u_max * (i + 1) / kInitialRadii,
-                          kTwoPi * j / kInitialAngles, kTwoPi * (j + 1) / kInitialAngles);
+                          kTwoPiD * j / kInitialAngles, kTwoPiD * (j + 1) / kInitialAngles);
     });
     out.evaluations = cells.size() * kEvaluationsPerCell;
 
@@ -118,4 +117,4 @@ DiskIntegral integrate_over_disk(const diffraction::Lobe& lobe) {
     return out;
 }
 
-}  // namespace fsdiff::cli
+}  // namespace fsdiff::analysis
