@@ -1,9 +1,9 @@
 # A test (ctest: layers.*) that the include paths enforce the layers: a
-# source of the diffraction layer that includes a render header must fail
-# with that header missing, and a render source that includes the layers
-# below must compile. Run as
+# source of the diffraction layer that includes a render header, and a CLI
+# source that includes one, must fail with that header missing; a render
+# source that includes the layers below must compile. Run as
 #   cmake -DBUILD_DIR=<build dir> -P CheckLayers.cmake
-foreach(probe fsdiff_probe_allowed fsdiff_probe_forbidden)
+foreach(probe fsdiff_probe_allowed fsdiff_probe_forbidden fsdiff_probe_cli)
   execute_process(COMMAND ${CMAKE_COMMAND} --build ${BUILD_DIR} --target ${probe}
                   RESULT_VARIABLE result_${probe} OUTPUT_VARIABLE out_${probe}
                   ERROR_VARIABLE out_${probe})
@@ -18,4 +18,11 @@ if(NOT out_fsdiff_probe_forbidden MATCHES "render/integrator.h: No such file")
   message(FATAL_ERROR "diffraction including render failed, but not for the missing "
                       "include:\n${out_fsdiff_probe_forbidden}")
 endif()
-message(STATUS "layers enforced: diffraction cannot include render; render includes the layers below")
+if(result_fsdiff_probe_cli EQUAL 0)
+  message(FATAL_ERROR "the CLI including render compiled: the CLI is not limited to the public API")
+endif()
+if(NOT out_fsdiff_probe_cli MATCHES "render/scene_data.h: No such file")
+  message(FATAL_ERROR "the CLI including render failed, but not for the missing "
+                      "include:\n${out_fsdiff_probe_cli}")
+endif()
+message(STATUS "layers enforced: diffraction and the CLI cannot include render; render includes the layers below")
