@@ -87,7 +87,7 @@ fsdiff_add_layer(io src/io
             src/io/db_preview.cpp
             src/io/render_stats_json.cpp
     PUBLIC_LINKS fsdiff_layer_render
-    PRIVATE_LINKS fsdiff_oiio fsdiff_tinygltf)
+    PRIVATE_LINKS fsdiff_oiio fsdiff_tinygltf nlohmann_json::nlohmann_json)
 
 # What the library computes about a scene without rendering it: the lobe of
 # one beam (fsdiff/pattern.h) and the scene report (fsdiff/inspect.h).
@@ -100,7 +100,7 @@ fsdiff_add_layer(analysis src/analysis
             src/analysis/scene_report_text.cpp
             src/analysis/scene_report_json.cpp
     PUBLIC_LINKS fsdiff_layer_render
-    PRIVATE_LINKS TBB::tbb fsdiff_tinygltf)
+    PRIVATE_LINKS TBB::tbb nlohmann_json::nlohmann_json)
 
 set(FSDIFF_LAYERS core diffraction shaders geometry render io analysis)
 set(FSDIFF_LAYER_OBJECTS)

@@ -14,14 +14,16 @@ endif()
 if(result_fsdiff_probe_forbidden EQUAL 0)
   message(FATAL_ERROR "diffraction including render compiled: the layers are not enforced")
 endif()
-if(NOT out_fsdiff_probe_forbidden MATCHES "render/integrator.h: No such file")
+# GCC: "No such file or directory"; Clang: "file not found".
+set(missing "(No such file|file not found)")
+if(NOT out_fsdiff_probe_forbidden MATCHES "render/integrator.h.*${missing}")
   message(FATAL_ERROR "diffraction including render failed, but not for the missing "
                       "include:\n${out_fsdiff_probe_forbidden}")
 endif()
 if(result_fsdiff_probe_cli EQUAL 0)
   message(FATAL_ERROR "the CLI including render compiled: the CLI is not limited to the public API")
 endif()
-if(NOT out_fsdiff_probe_cli MATCHES "render/scene_data.h: No such file")
+if(NOT out_fsdiff_probe_cli MATCHES "render/scene_data.h.*${missing}")
   message(FATAL_ERROR "the CLI including render failed, but not for the missing "
                       "include:\n${out_fsdiff_probe_cli}")
 endif()

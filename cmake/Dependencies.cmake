@@ -7,6 +7,9 @@ find_package(TBB REQUIRED)
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(CLI11 REQUIRED)
+# JSON output (pattern, inspect, --stats): the library's own use, besides
+# the copy tinygltf includes for itself.
+find_package(nlohmann_json 3 REQUIRED)
 
 # OpenImageIO: Debian's CMake package is unusable as shipped. Its target
 # lists /usr/include/opencv4 (installed by nothing) as an include directory,

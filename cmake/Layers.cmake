@@ -17,10 +17,18 @@ target_include_directories(fsdiff_public_headers INTERFACE
 
 # fsdiff_layer_root(NAME DIR): the include root of folder DIR as "NAME/...".
 function(fsdiff_layer_root name dir)
+  set(link ${FSDIFF_LAYER_ROOT}/${name}/${name})
   file(MAKE_DIRECTORY ${FSDIFF_LAYER_ROOT}/${name})
-  if(NOT EXISTS ${FSDIFF_LAYER_ROOT}/${name}/${name})
-    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${dir} ${FSDIFF_LAYER_ROOT}/${name}/${name}
-         SYMBOLIC)
+  # A build directory reused for another source tree must not keep
+  # pointing at the old one.
+  if(IS_SYMLINK ${link})
+    file(READ_SYMLINK ${link} target)
+    if(NOT target STREQUAL ${CMAKE_CURRENT_SOURCE_DIR}/${dir})
+      file(REMOVE ${link})
+    endif()
+  endif()
+  if(NOT IS_SYMLINK ${link})
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${dir} ${link} SYMBOLIC)
   endif()
 endfunction()
 

@@ -41,7 +41,6 @@ constexpr int kN = fsdiff::diffraction::tables::kCells;  // cells per axis of th
 constexpr double kWarp = 1.0;       // w: the grid is uniform in asinh(zeta / w)
 constexpr double kExtent = 1000.0;  // Z: the table covers |zeta_x|, |zeta_y| <= Z
 constexpr int kScaleSteps = fsdiff::diffraction::tables::kScaleSteps;  // s = 2^(i/8)
-constexpr double kPi = 3.14159265358979323846;
 
 // Whole-plane constants for the mask exp(-|zeta|^2 / 6), tools/lobe_constants.cpp.
 constexpr double kS1Plane = 0.0046126588;
@@ -64,7 +63,7 @@ void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
     x.assign(n, 0.0);
     w.assign(n, 0.0);
     for (int i = 0; i < n; ++i) {
-        double t = std::cos(kPi * (i + 0.75) / (n + 0.5)), p = 0.0, dp = 1.0;
+        double t = std::cos(fsdiff::kPiD * (i + 0.75) / (n + 0.5)), p = 0.0, dp = 1.0;
         for (int it = 0; it < 100; ++it) {
             legendre(n, t, p, dp);
             const double dt = p / dp;
@@ -98,13 +97,13 @@ void mask_increment(double s, double& d1, double& d2) {
             const double dmask = std::exp(-r * r / 6.0) - std::exp(-(s * r) * (s * r) / 6.0);
             double sum1 = 0.0, sum2 = 0.0;
             for (int j = 0; j < n_theta; ++j) {
-                const double th = (j + 0.5) * (0.5 * kPi) / n_theta;  // midpoint rule
+                const double th = (j + 0.5) * (0.5 * fsdiff::kPiD) / n_theta;  // midpoint rule
                 const double zx = r * std::cos(th), zy = r * std::sin(th);
                 const double a1 = alpha1(zx, zy), a2 = alpha2(zx, zy);
                 sum1 += a1 * a1;
                 sum2 += a2 * a2;
             }
-            const double wt = (0.5 * kPi) / n_theta;
+            const double wt = (0.5 * fsdiff::kPiD) / n_theta;
             d1 += 4.0 * wr * dmask * sum1 * wt;
             d2 += 4.0 * wr * dmask * sum2 * wt;
         }

@@ -19,6 +19,11 @@
 
 namespace fsdiff {
 
+/// The lobe's angular width is about kLobeWidthFactor * lambda / e (S2.28),
+/// for an edge of effective length e: what inspect compares with a
+/// sensor's resolution.
+constexpr double kLobeWidthFactor = 0.65;
+
 /// What a report holds where a value cannot be known.
 constexpr double kUnknownValue = std::numeric_limits<double>::quiet_NaN();
 

@@ -162,7 +162,8 @@ class Pattern {
 
 /// Draws from a pattern's sampler with one PCG32 stream of `seed` (a stream
 /// of its own, distinct from any render's): the same seed gives the same
-/// samples. The pattern must outlive the sampler.
+/// samples. The pattern's lobe must outlive the sampler (moving the
+/// Pattern is fine: the sampler holds its lobe, not the handle).
 class PatternSampler {
   public:
     PatternSampler(const Pattern& pattern, std::uint64_t seed);
@@ -171,7 +172,7 @@ class PatternSampler {
 
   private:
     struct State;
-    const Pattern& pattern_;
+    const Pattern::Impl* pattern_;
     std::unique_ptr<State> state_;
 };
 

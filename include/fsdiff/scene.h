@@ -35,6 +35,7 @@ struct DiffractionParameters {
     std::optional<int> max_diffractions;          ///< per path
 
     static constexpr double kDefaultSigmaWavelengths = 25;
+    static constexpr double kMaxSigmaWavelengths = 1e6;
     static constexpr double kDefaultFootprintSigmas = 3;
     static constexpr double kDefaultMaxEdgeOverSigma = 1;
     static constexpr int kDefaultMaxSubdivisionDepth = 5;

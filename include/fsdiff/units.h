@@ -23,6 +23,16 @@ constexpr double kMaxFrequency_hz = 1e20;
 /// one, m (green light).
 constexpr double kDefaultWavelength_m = 550e-9;
 
+/// The bounds above as tests (false for NaN): every reader of a wavelength
+/// or a frequency (scene file, command line, library settings) checks with
+/// these and says in its own words which input was out of range.
+constexpr bool wavelength_in_range(double wavelength_m) {
+    return wavelength_m > 0.0 && wavelength_m <= kMaxWavelength_m;
+}
+constexpr bool frequency_in_range(double frequency_hz) {
+    return frequency_hz >= kMinFrequency_hz && frequency_hz <= kMaxFrequency_hz;
+}
+
 /// lambda = c / f: the wavelength of a frequency in Hz, in m.
 constexpr double wavelength_of_frequency(double frequency_hz) {
     return kSpeedOfLight / frequency_hz;

@@ -49,6 +49,14 @@ diffraction::Lobe lobe_of_beam(const detail::SceneData& scene, const PatternBeam
                     "wavelength " +
                         format_number(beam.wavelength_m) + " m, sigma " +
                         format_number(beam.sigma_m) + " m");
+    const double length =
+        std::sqrt(beam.direction[0] * beam.direction[0] + beam.direction[1] * beam.direction[1] +
+                  beam.direction[2] * beam.direction[2]);
+    if (!(std::abs(length - 1.0) <= 1e-9))
+        throw Error(Error::Kind::Usage,
+                    "pattern: expected a unit beam direction (unit_direction() makes one), got "
+                    "one of length " +
+                        format_number(length));
     const diffraction::ApertureSettings settings;
     diffraction::Beam b;
     b.p = to_glm(beam.point_m);
@@ -163,6 +171,10 @@ double Pattern::eval(std::array<double, 2> xi) const {
 }
 
 Image Pattern::image(double extent, int res, const std::string& scene_name) const {
+    if (!(extent > 0.0 && extent <= 1.0) || res < 1)
+        throw Error(Error::Kind::Usage,
+                    "pattern image: expected extent in (0, 1] and res >= 1, got " +
+                        format_number(extent) + " and " + std::to_string(res));
     const diffraction::Lobe& lobe = impl_->lobe;
     Image image;
     image.width = image.height = res;
@@ -199,14 +211,18 @@ struct PatternSampler::State {
 };
 
 PatternSampler::PatternSampler(const Pattern& pattern, std::uint64_t seed)
-    : pattern_(pattern), state_(std::make_unique<State>(State{Rng(seed, 0x5a4d9e1f0b3c2a17ull)})) {}
+    : pattern_(pattern.impl_.get()),
+      state_(std::make_unique<State>(State{Rng(seed, 0x5a4d9e1f0b3c2a17ull)})) {
+    if (!pattern_)
+        throw Error(Error::Kind::Usage, "PatternSampler: the pattern was moved from");
+}
 PatternSampler::~PatternSampler() = default;
 
 PatternSample PatternSampler::next() {
     Rng& rng = state_->rng;
     const double u_select = rng.uniform_double();
     const double u0 = rng.uniform_double(), u1 = rng.uniform_double();
-    const diffraction::LobeSample s = pattern_.impl_->lobe.sample(u_select, {u0, u1});
+    const diffraction::LobeSample s = pattern_->lobe.sample(u_select, {u0, u1});
     return {{s.xi.x, s.xi.y}, s.weight};
 }
 

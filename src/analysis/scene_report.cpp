@@ -12,13 +12,11 @@
 #include "geometry/edge_adjacency.h"
 #include "render/diffraction_vertex.h"
 #include "render/scene_data.h"
+#include "render/sensor.h"
 
 namespace fsdiff {
 
 namespace {
-
-/// The lobe's angular width is about kLobeWidthFactor * lambda / e (S2.28).
-constexpr double kLobeWidthFactor = 0.65;
 
 glm::dvec3 to_double(const vec3& v) {
     return {v.x, v.y, v.z};
@@ -85,15 +83,15 @@ CameraReport camera_report(const CameraDesc& c, const SceneRenderDefaults& defau
     r.ymag_m = c.ymag;
     const glm::dvec3 origin = to_double(vec3(c.to_world[3]));
     r.origin_m = {origin.x, origin.y, origin.z};
-    // The resolution render() picks without --resolution (src/render/renderer.cpp).
-    r.width = defaults.width.value_or(640);
+    // The resolution render() picks without --resolution (render/sensor.h).
+    r.width = defaults.width.value_or(kDefaultImageWidth);
     r.height = defaults.width ? defaults.height.value_or(0) : 0;
     if (defaults.width && r.height > 0) {
         r.resolution_source = "the scene's resolution";
     } else {
         r.resolution_source = defaults.width ? "the scene's width at the camera's aspect"
                                              : "640 wide at the camera's aspect";
-        const double h = std::round(r.width / static_cast<double>(c.natural_aspect()));
+        const double h = height_at_camera_aspect(c, r.width);
         r.height = h >= 1.0 && h <= kMaxResolution ? static_cast<int>(h) : 0;
     }
     if (r.height > 0)
@@ -232,8 +230,9 @@ SceneReport inspect_scene(const Scene& scene, const std::string& scene_name) {
             d.materials.push_back(mat.name);
     if (!d.wavelength_from_scene)
         r.warnings.push_back(
-            "the scene sets neither extras.fsdiff.wavelength nor frequency: diffraction uses the "
-            "550 nm default (render --wavelength or --frequency overrides it)");
+            "the scene sets neither extras.fsdiff.wavelength nor frequency: diffraction uses the " +
+            std::to_string(static_cast<int>(kDefaultWavelength_m * 1e9 + 0.5)) +
+            " nm default (render --wavelength or --frequency overrides it)");
 
     const glm::dvec3 center = lo.x <= hi.x ? 0.5 * (lo + hi) : glm::dvec3(0.0);
     d.center_m = {center.x, center.y, center.z};

@@ -135,7 +135,8 @@ std::string scene_report_text(const SceneReport& r) {
          num(d.wavelength_m, 6) + " m (" + num(frequency_of_wavelength(d.wavelength_m), 6) +
              " Hz, " +
              (d.wavelength_from_scene ? "from the scene)"
-                                      : "the 550 nm default: the scene sets no wavelength)"));
+                                      : "the " + num(kDefaultWavelength_m * 1e9) +
+                                            " nm default: the scene sets no wavelength)"));
     line("beam sigma", num(d.sigma_m) + " m (" + num(d.sigma_m / d.wavelength_m) + " wavelengths)");
     line("footprint radius R_f",
          num(d.footprint_radius_m) + " m (" + num(d.footprint_sigmas) + " sigma)");
@@ -152,7 +153,8 @@ std::string scene_report_text(const SceneReport& r) {
         line("candidate edge length", "shortest " + num(e.e_min_m) + " m, median " +
                                           num(e.e_median_m) + " m, longest " + num(e.e_max_m) +
                                           " m");
-        line("lobe width 0.65 lambda / min(e, 2 R_f = " + num(e.max_effective_m) + " m)",
+        line("lobe width " + num(kLobeWidthFactor) +
+                 " lambda / min(e, 2 R_f = " + num(e.max_effective_m) + " m)",
              "median edge " + num(e.width_median_rad) + " rad, shortest edge " +
                  num(e.width_shortest_rad) + " rad, longest edge " + num(e.width_longest_rad) +
                  " rad");

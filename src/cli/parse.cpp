@@ -119,16 +119,17 @@ std::optional<double> parse_wave(const std::optional<std::string>& wavelength,
     const std::string longest = format_g("%g m", kMaxWavelength_m);
     if (wavelength) {
         const double v = parse_positive_number("--wavelength", *wavelength, "m");
-        if (!(v <= kMaxWavelength_m))
+        if (!wavelength_in_range(v))
             usage_error("--wavelength", "a wavelength of at most " + longest, *wavelength);
         return v;
     }
     if (frequency) {
         const double f = parse_positive_number("--frequency", *frequency, "Hz");
-        if (!(f >= kMinFrequency_hz))
+        if (!frequency_in_range(f))
             usage_error("--frequency",
-                        "a frequency of at least " + format_g("%.10g Hz", kMinFrequency_hz) +
-                            " (wavelength <= " + longest + ")",
+                        "a frequency in [" + format_g("%.10g", kMinFrequency_hz) + ", " +
+                            format_g("%g", kMaxFrequency_hz) + "] Hz (wavelength <= " + longest +
+                            ")",
                         *frequency);
         return wavelength_of_frequency(f);
     }

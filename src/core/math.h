@@ -24,6 +24,7 @@ constexpr float kPi = 3.14159265358979323846f;
 constexpr float kInvPi = 0.31830988618379067154f;
 constexpr double kPiD = 3.14159265358979323846;
 constexpr double kTwoPiD = 2.0 * kPiD;
+constexpr float kInvTwoPi = static_cast<float>(1.0 / kTwoPiD);
 
 inline float sqr(float x) {
     return x * x;

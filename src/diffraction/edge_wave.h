@@ -58,8 +58,6 @@
 
 #include "core/math.h"
 
-#include "core/math.h"
-
 namespace fsdiff::diffraction {
 
 using cdouble = std::complex<double>;

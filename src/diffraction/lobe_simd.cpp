@@ -25,7 +25,6 @@ constexpr std::size_t kPad = 16;     // floats in the widest x86 vector (AVX-512
 constexpr std::size_t kBlock = 256;  // edges per round of the two passes: 3 KiB of stack scratch
 static_assert(kBlock % kPad == 0, "a block holds whole vectors");
 
-constexpr float kInvTwoPiF = 0.159154943f;
 // |zeta'|^2 below this is taken as zeta' = 0 (lobe_simd.h); its square
 // root is far above float underflow, so u = s^2 m2 / 6 stays normal.
 constexpr float kMinRadius2 = 1e-30f;
@@ -131,7 +130,7 @@ HWY_INLINE void SumWaves(const float* HWY_RESTRICT f, std::size_t padded, std::s
     const float* br = f + kBr * padded + begin;
     const float* bi = f + kBi * padded + begin;
     const auto one = hn::Set(df, 1.0f), half = hn::Set(df, 0.5f);
-    const auto vxi2 = hn::Set(df, xi2), inv_two_pi = hn::Set(df, kInvTwoPiF);
+    const auto vxi2 = hn::Set(df, xi2), inv_two_pi = hn::Set(df, kInvTwoPi);
     const auto min_r2 = hn::Set(df, kMinRadius2);
     const auto max_y = hn::Set(df, kMaxHalfZetaX);
     for (std::size_t i = 0; i < n; i += hn::Lanes(df)) {
@@ -304,7 +303,7 @@ cdouble LobeSimd::field_scalar(glm::dvec2 xi) const {
             continue;  // zeta' = 0, or beyond the kernel's SinCos range (as the kernel)
         const float m2 = std::min(f[kLen2 * n + j] * xi2, r2);
         const float mask = std::sqrt(-std::expm1(-f[kMaskCoef * n + j] * m2));
-        const float common = zy * mask / r2 * kInvTwoPiF;
+        const float common = zy * mask / r2 * kInvTwoPi;
         const float y = 0.5f * zx;
         float sinc, cms;
         if (std::abs(y) < 1.0f) {

@@ -95,7 +95,8 @@ FootprintQuery::FootprintQuery(const EmbreeScene& scene, const std::vector<Mesh>
 }
 
 bool FootprintQuery::gather(const glm::dvec3& p, const glm::dvec3& d, double radius,
-                            double half_length, FootprintGather& out) const {
+                            double half_length, FootprintGather& out,
+                            bool keep_without_candidate) const {
     out.triangles.clear();
     out.hits.clear();
     out.has_candidate_edge = false;
@@ -129,9 +130,9 @@ bool FootprintQuery::gather(const glm::dvec3& p, const glm::dvec3& d, double rad
         rtcPointQuery(scene_.handle(), &q, &context, visit, &state);
     }
     out.has_candidate_edge = state.found;
-    if (!state.found)
+    if (!state.found && !keep_without_candidate)
         return false;
-    // A lobe: keep the triangles that truly meet the capsule, each once.
+    // Keep the triangles that truly meet the capsule, each once.
     std::sort(maybe.begin(), maybe.end(), [](const FootprintHit& a, const FootprintHit& b) {
         return a.mesh != b.mesh ? a.mesh < b.mesh : a.triangle < b.triangle;
     });
@@ -149,7 +150,7 @@ bool FootprintQuery::gather(const glm::dvec3& p, const glm::dvec3& d, double rad
     for (const FootprintHit& h : out.hits)
         out.triangles.push_back(
             footprint_triangle(meshes_[h.mesh], adjacency_[h.mesh], h.triangle));
-    return true;
+    return state.found;
 }
 
 }  // namespace fsdiff

@@ -63,11 +63,15 @@ class FootprintQuery {
                    const std::vector<bool>& diffracting, float feature_angle = 1e-3f);
 
     /// Fills `out` with the enabled triangles within `radius` (m) of the
-    /// axis segment p + s d, |s| <= half_length (m; d a unit vector);
-    /// returns false, with `out` empty, when no silhouette candidate edge
-    /// of them is that close (then there is no lobe). Thread-safe.
+    /// axis segment p + s d, |s| <= half_length (m; d a unit vector), in
+    /// the order (mesh, triangle); returns false, with `out` empty, when no
+    /// silhouette candidate edge of them is that close (then the renderer
+    /// has no lobe). `keep_without_candidate` keeps the triangles even then
+    /// (the return value is the same): `fsdiff pattern` builds the lobe of
+    /// whatever the capsule holds, since the aperture takes silhouette
+    /// edges out to R_f + sigma. Thread-safe.
     bool gather(const glm::dvec3& p, const glm::dvec3& d, double radius, double half_length,
-                FootprintGather& out) const;
+                FootprintGather& out, bool keep_without_candidate = false) const;
 
     const EdgeAdjacency& adjacency(unsigned mesh) const { return adjacency_[mesh]; }
     /// Bit i set: edge i of the triangle can be a silhouette.

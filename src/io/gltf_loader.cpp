@@ -606,7 +606,8 @@ void Loader::read_diffraction_parameters(ExtrasReader& extras) {
         dp.wavelength_m = *wavelength;
     if (frequency)
         dp.wavelength_m = wavelength_of_frequency(*frequency);
-    dp.sigma_wavelengths = extras.get_number("sigma_wavelengths", 0.0, 1e6, true);
+    dp.sigma_wavelengths = extras.get_number("sigma_wavelengths", 0.0,
+                                             DiffractionParameters::kMaxSigmaWavelengths, true);
     dp.footprint_sigmas = extras.get_number("footprint_sigmas", 0.0, 100.0, true);
     dp.max_edge_over_sigma = extras.get_number("max_edge_over_sigma", 0.0, 100.0, true);
     dp.max_subdivision_depth = extras.get_int("max_subdivision_depth", 0, 12);

@@ -39,9 +39,9 @@ DiffractionConfig resolve_diffraction(const DiffractionParameters& p) {
     const double far_field = p.far_field_wavelengths.value_or(P::kDefaultFarFieldWavelengths);
     c.max_diffractions = p.max_diffractions.value_or(P::kDefaultMaxDiffractions);
 
-    require(std::isfinite(c.wavelength_m) && c.wavelength_m > 0 && c.wavelength_m <= 1e6,
-            "wavelength", "a length in (0, 1e6] m", c.wavelength_m);
-    require(std::isfinite(sigma_wavelengths) && sigma_wavelengths > 0 && sigma_wavelengths <= 1e6,
+    require(wavelength_in_range(c.wavelength_m), "wavelength", "a length in (0, 1e6] m",
+            c.wavelength_m);
+    require(sigma_wavelengths > 0 && sigma_wavelengths <= P::kMaxSigmaWavelengths,
             "sigma_wavelengths", "a number in (0, 1e6]", sigma_wavelengths);
     require(c.aperture.footprint_sigmas > 0 && c.aperture.footprint_sigmas <= 100,
             "footprint_sigmas", "a number in (0, 100]", c.aperture.footprint_sigmas);

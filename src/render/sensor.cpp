@@ -114,7 +114,7 @@ void choose_sensor(const detail::SceneData& scene, const RenderSettings& setting
         return;
     }
     choice.camera = &find_camera(scene, settings.camera, choice.fallback);
-    choice.width = 640;
+    choice.width = kDefaultImageWidth;
     choice.height = 0;
     if (settings.width) {
         choice.width = *settings.width;
@@ -126,8 +126,7 @@ void choose_sensor(const detail::SceneData& scene, const RenderSettings& setting
     if (choice.height != 0)
         return;
     // Not given: keep the camera's own aspect ratio.
-    const double h =
-        std::round(choice.width / static_cast<double>(choice.camera->natural_aspect()));
+    const double h = height_at_camera_aspect(*choice.camera, choice.width);
     if (!(h >= 1.0 && h <= kMaxResolution))
         throw Error(Error::Kind::Usage, "camera '" + choice.camera->name +
                                             "': its aspect ratio gives an image height of " +
@@ -135,6 +134,10 @@ void choose_sensor(const detail::SceneData& scene, const RenderSettings& setting
                                             " for width " + std::to_string(choice.width) +
                                             "; give --resolution WIDTHxHEIGHT");
     choice.height = static_cast<int>(h);
+}
+
+double height_at_camera_aspect(const CameraDesc& camera, int width) {
+    return std::round(width / static_cast<double>(camera.natural_aspect()));
 }
 
 std::unique_ptr<Sensor> make_sensor(const SensorChoice& choice) {

@@ -57,6 +57,12 @@ class Sensor {
     int width_, height_;
 };
 
+/// The image width of a camera when neither the caller nor the scene gives one.
+constexpr int kDefaultImageWidth = 640;
+/// The height (rounded, not yet checked against the limits) that keeps the
+/// camera's own aspect ratio at `width`: used when no height is given.
+double height_at_camera_aspect(const CameraDesc& camera, int width);
+
 /// Which sensor a render measures and at what size, chosen from the
 /// settings and the scene (not yet checked against the limits of
 /// fsdiff/render.h). Throws fsdiff::Error (Usage) for an unknown camera or

@@ -28,7 +28,7 @@ TEST_CASE("determinism: identical images for 1, 2 and 3 threads", "[render]") {
 
 TEST_CASE("determinism: an image of one tile, its samples split over threads", "[render]") {
     // Fewer than 64 tiles: every tile's samples are cut into ranges that
-    // threads share (renderer.cpp, sample_chunks); the cut and the order of
+    // threads share (tile_scheduler.cpp, sample_chunks); the cut and the order of
     // the sums do not depend on the thread count.
     const auto scene = load_scene(test::source_path("scenes/cornell_box.gltf"));
     RenderSettings s;

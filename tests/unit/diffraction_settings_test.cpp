@@ -226,7 +226,7 @@ TEST_CASE("cli: render's diffraction and irradiance-plane flags", "[cli][diffrac
             {{"--wavelength", "1", "--frequency", "3e9"}, "give one of them"},
             {{"--wavelength", "-3"}, "--wavelength: expected a finite number > 0 (m), got '-3'"},
             {{"--frequency", "abc"}, "--frequency: expected a finite number > 0 (Hz)"},
-            {{"--frequency", "200"}, "--frequency: expected a frequency of at least 299.792458 Hz"},
+            {{"--frequency", "200"}, "--frequency: expected a frequency in [299.792458, 1e+20] Hz"},
             {{"--sigma-wavelengths", "0"}, "--sigma-wavelengths: expected a finite number > 0"},
             {{"--irradiance-plane", "nope"},
              "no irradiance plane named 'nope' (the scene has: map)"},
