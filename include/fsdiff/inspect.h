@@ -3,7 +3,7 @@
 // `fsdiff inspect` (README.md), with its text and JSON renderings.
 //
 // For diffraction it compares the lobe's angular width, about
-// 0.65 lambda / e_eff (S2.28) with e_eff = min(e, 2 R_f) for the scene's
+// kLobeWidthFactor (0.65) lambda / e_eff (S2.28) with e_eff = min(e, 2 R_f) for the scene's
 // silhouette-candidate edge lengths e, with the angular resolution of each
 // sensor. Lengths in metres, angles in radians; a value that cannot be
 // known is kUnknownValue, a NaN (null in the JSON).
@@ -66,7 +66,7 @@ struct SensorCheck {
     std::string unknown_reason;  ///< why resolution_rad is unknown
 };
 
-/// The lobe width 0.65 lambda / min(e, 2 R_f) over the candidate edges.
+/// The lobe width kLobeWidthFactor lambda / min(e, 2 R_f) over the candidate edges.
 struct LobeWidthEstimate {
     std::size_t candidate_edges = 0;  ///< distinct silhouette-candidate edges
     /// Their lengths; unknown without any.

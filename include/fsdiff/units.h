@@ -23,9 +23,10 @@ constexpr double kMaxFrequency_hz = 1e20;
 /// one, m (green light).
 constexpr double kDefaultWavelength_m = 550e-9;
 
-/// The bounds above as tests (false for NaN): every reader of a wavelength
-/// or a frequency (scene file, command line, library settings) checks with
-/// these and says in its own words which input was out of range.
+/// The bounds above as tests (false for NaN): the command line and the
+/// library's settings check with these (the scene loader hands the same
+/// bounds to its JSON number reader); each says in its own words which
+/// input was out of range.
 constexpr bool wavelength_in_range(double wavelength_m) {
     return wavelength_m > 0.0 && wavelength_m <= kMaxWavelength_m;
 }

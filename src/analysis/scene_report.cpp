@@ -89,8 +89,9 @@ CameraReport camera_report(const CameraDesc& c, const SceneRenderDefaults& defau
     if (defaults.width && r.height > 0) {
         r.resolution_source = "the scene's resolution";
     } else {
-        r.resolution_source = defaults.width ? "the scene's width at the camera's aspect"
-                                             : "640 wide at the camera's aspect";
+        r.resolution_source =
+            defaults.width ? "the scene's width at the camera's aspect"
+                           : std::to_string(kDefaultImageWidth) + " wide at the camera's aspect";
         const double h = height_at_camera_aspect(c, r.width);
         r.height = h >= 1.0 && h <= kMaxResolution ? static_cast<int>(h) : 0;
     }

@@ -17,8 +17,11 @@ CLI::App* add_inspect_command(CLI::App& app, InspectOptions& o) {
         "will simulate, and why");
     cmd->add_option("scene", o.scene, "Scene file (.gltf or .glb)")->required()->type_name("FILE");
     cmd->add_option("--json", o.json, "Also write the same facts as JSON")->type_name("FILE.json");
+    char factor[16];
+    std::snprintf(factor, sizeof factor, "%g", kLobeWidthFactor);
     cmd->footer(
-        "Diffraction visibility: the lobe's angular width is about 0.65 lambda / e_eff (S2.28), "
+        "Diffraction visibility: the lobe's angular width is about " + std::string(factor) +
+        " lambda / e_eff (S2.28), "
         "e_eff = min(e, 2 R_f) (one lobe sees no more of an edge than the beam's footprint), e "
         "the median length of the silhouette-candidate (boundary, non-manifold or feature) edges "
         "of the diffracting meshes; also given for the shortest and longest edge. It is compared "

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "diffraction/lobe.h"
 #include "fsdiff/error.h"
@@ -312,4 +313,28 @@ TEST_CASE("pattern api: the JSON holds the pattern's numbers", "[pattern]") {
     bad.sigma_m = 0;
     CHECK_FALSE(beam_is_representable(bad.wavelength_m, bad.sigma_m));
     CHECK_THROWS_AS(Pattern(*box, bad), Error);
+}
+
+TEST_CASE("pattern api: bad arguments at its boundary are usage errors", "[pattern]") {
+    const auto box = load_scene(source_path("scenes/cornell_box.gltf"));
+    // A direction of length 2 would scale the capsule and the metadata.
+    PatternBeam long_dir = readme_beam();
+    long_dir.direction = {0, -2, 0};
+    CHECK_THROWS_WITH(Pattern(*box, long_dir), Catch::Contains("unit beam direction"));
+    long_dir.direction = *unit_direction(long_dir.direction);
+    CHECK_NOTHROW(Pattern(*box, long_dir));
+
+    Pattern pattern(*box, readme_beam());
+    CHECK_THROWS_WITH(pattern.image(0.2, 0, "box"), Catch::Contains("res >= 1"));
+    CHECK_THROWS_WITH(pattern.image(0.0, 8, "box"), Catch::Contains("extent in (0, 1]"));
+    CHECK_THROWS_WITH(pattern.image(1.5, 8, "box"), Catch::Contains("extent in (0, 1]"));
+    CHECK(pattern.image(1.0, 8, "box").pixels.size() == 64);
+
+    // A sampler outlives a move of its pattern (it holds the lobe), and
+    // refuses a pattern that was moved from.
+    PatternSampler sampler(pattern, 5);
+    const Pattern moved = std::move(pattern);
+    PatternSampler again(moved, 5);
+    CHECK(sampler.next().weight == again.next().weight);
+    CHECK_THROWS_WITH(PatternSampler(pattern, 5), Catch::Contains("moved from"));
 }

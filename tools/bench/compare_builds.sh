@@ -5,14 +5,20 @@
 #
 #   tools/bench/compare_builds.sh OLD_FSDIFF NEW_FSDIFF [REPEATS]
 set -euo pipefail
-old=$1 new=$2 repeats=${3:-3}
+old=$(realpath "$1") new=$(realpath "$2") repeats=${3:-3}
 cd "$(dirname "$0")/../.."
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
+# The slit's far-field plane, light-traced (the slit test's estimator): a
+# copy of the scene with the plane's light_tracing switched on.
+sed 's/"name": "far_field",/"name": "far_field", "light_tracing": true,/' scenes/slit.gltf \
+    >"$out/slit_lt.gltf"
+cp scenes/slit.bin "$out/"
+grep -q '"light_tracing": true' "$out/slit_lt.gltf"
 cases=(
     "cornell camera|scenes/cornell_box.gltf --spp 64 --resolution 256x256"
     "radio map, diffraction|scenes/radio_building.gltf --irradiance-plane map --spp 256"
-    "slit, light tracing|scenes/slit.gltf --irradiance-plane far_field --spp 2048"
+    "slit, light tracing|$out/slit_lt.gltf --irradiance-plane far_field --spp 4096"
 )
 printf '%-24s %-4s %10s %10s\n' case build cpu_s wall_s
 for c in "${cases[@]}"; do
