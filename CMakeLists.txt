@@ -196,6 +196,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/unit/bad_input_test.cpp
       tests/unit/image_io_test.cpp
       tests/unit/determinism_test.cpp
+      tests/unit/render_stats_test.cpp
       tests/unit/edge_wave_test.cpp
       tests/unit/aperture_test.cpp
       tests/unit/beam_moments_test.cpp

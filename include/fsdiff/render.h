@@ -67,6 +67,12 @@ struct RenderStats {
     std::uint64_t shadow_rays = 0;
     std::uint64_t samples = 0;
     std::uint64_t invalid_samples = 0;  ///< NaN/Inf path contributions dropped
+    /// The largest single pixel sample and the mean of all of them (each
+    /// sample as the mean of its channels, in the sensor's unit: W m^-2
+    /// sr^-1 or W m^-2). Their ratio says how heavy-tailed the estimate is:
+    /// a firefly is a sample far above the mean. Both 0 for a light-traced
+    /// plane (it has no pixel samples).
+    double sample_max = 0, sample_mean = 0;
     int threads = 0;
     int width = 0, height = 0, spp = 0, max_depth = 0;
     bool diffraction = false;  ///< the render simulated diffraction

@@ -40,6 +40,8 @@ std::string render_stats_json(const RenderStats& s, const std::string& scene_nam
                              {"eval_and_sample", d.eval_seconds}};
     }
     j["invalid_samples"] = s.invalid_samples;
+    if (s.sample_mean > 0.0)
+        j["sample_max_over_mean"] = s.sample_max / s.sample_mean;
     const double t = s.render_seconds > 0 ? s.render_seconds : 1e-9;
     j["samples_per_second"] = static_cast<double>(s.samples) / t;
     j["rays_per_second"] = static_cast<double>(s.rays()) / t;

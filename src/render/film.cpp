@@ -24,6 +24,13 @@ void Film::set(int x, int y, const dvec3& mean) {
         image_.pixels[pixel * 3 + static_cast<std::size_t>(ch)] = static_cast<float>(mean[ch]);
 }
 
+double Film::mean() const {
+    double sum = 0.0;
+    for (const float v : image_.pixels)
+        sum += static_cast<double>(v);
+    return image_.pixels.empty() ? 0.0 : sum / static_cast<double>(image_.pixels.size());
+}
+
 void Film::set_all(const std::vector<double>& values) {
     for (std::size_t c = 0; c < values.size() && c < image_.pixels.size(); ++c)
         image_.pixels[c] = static_cast<float>(values[c]);

@@ -26,6 +26,9 @@ class Film {
     /// Every pixel of a one-channel film at once, row-major (light tracing).
     void set_all(const std::vector<double>& values);
 
+    /// The mean over pixels and channels (0 for an empty film).
+    double mean() const;
+
     /// The image, for metadata; take() hands it over when the render is done.
     Image& image() { return image_; }
     Image take() { return std::move(image_); }

@@ -4,6 +4,7 @@
 // finished work items.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <mutex>
@@ -20,6 +21,7 @@ struct WorkCounters {
     DiffractionCounters diffraction;
     std::uint64_t invalid = 0;  ///< NaN or infinite samples dropped
     std::uint64_t samples = 0;  ///< pixel samples or light rays done
+    double sample_max = 0;      ///< largest pixel sample (mean of its channels)
 };
 
 class RenderProgress {
@@ -47,6 +49,7 @@ class RenderProgress {
         invalid_ += c.invalid;
         std::lock_guard<std::mutex> lock(mutex_);
         c.diffraction.add_to(diffraction_);
+        sample_max_ = std::max(sample_max_, c.sample_max);
         if (control_ && control_->progress)
             control_->progress(done_ += c.samples, total_);
     }
@@ -58,6 +61,7 @@ class RenderProgress {
         stats.shadow_rays = shadow_rays_;
         stats.invalid_samples = invalid_;
         stats.diffraction_stats = diffraction_;
+        stats.sample_max = sample_max_;
     }
 
   private:
@@ -67,6 +71,7 @@ class RenderProgress {
     std::atomic<std::uint64_t> camera_rays_{0}, bounce_rays_{0}, shadow_rays_{0}, invalid_{0};
     std::mutex mutex_;
     std::uint64_t done_ = 0;  // under mutex_
+    double sample_max_ = 0;   // under mutex_
     DiffractionStats diffraction_;
 };
 

@@ -149,6 +149,9 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
         st.max_depth = r.max_depth;
         st.diffraction = r.diffracting;
         st.wavelength_m = r.diffracting ? r.diffraction.wavelength_m : 0.0;
+        // Every pixel holds spp samples: the mean of the film is the mean sample.
+        if (!sensor->light_traced_plane())
+            st.sample_mean = film.mean();
     }
     return film.take();
 }

@@ -53,9 +53,12 @@ struct TileGrid {
                     const vec2 raster(static_cast<float>(x) + rng.uniform(),
                                       static_cast<float>(y) + rng.uniform());
                     const Spectrum l = estimate(raster, rng, counters);
-                    if (is_finite(l))
-                        sum += dvec3(l);
-                    else
+                    if (is_finite(l)) {
+                        const dvec3 v(l);
+                        sum += v;
+                        counters.sample_max =
+                            std::max(counters.sample_max, (v.x + v.y + v.z) / 3.0);
+                    } else
                         ++counters.invalid;
                 }
                 sums[(y - ty) * kTileSize + (x - tx)] = sum;
