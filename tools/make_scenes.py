@@ -98,7 +98,7 @@ SCENE_EXTRAS_NUMBERS = {
 }
 # integer keys other than spp/max_depth: (min, max)
 SCENE_EXTRAS_INTS = {"max_subdivision_depth": (0, 12), "max_diffractions": (0, 1024)}
-IRRADIANCE_PLANE_KEYS = ("cells", "center", "hemisphere", "name", "normal", "size", "up")
+IRRADIANCE_PLANE_KEYS = ("cells", "center", "hemisphere", "light_tracing", "name", "normal", "size", "up")
 # Keys of materials[*].extras.fsdiff (all booleans).
 MATERIAL_EXTRAS_KEYS = ("diffraction",)
 
@@ -1316,7 +1316,7 @@ def _check_irradiance_planes(planes, rep: Report, where: str):
             if k not in IRRADIANCE_PLANE_KEYS:
                 rep.bad("extras", "%s: unknown key %r" % (at, k))
         for k in IRRADIANCE_PLANE_KEYS:
-            if k != "hemisphere" and k not in pl:
+            if k not in ("hemisphere", "light_tracing") and k not in pl:
                 rep.bad("extras", "%s.%s missing" % (at, k))
         name = pl.get("name")
         if "name" in pl:
@@ -1342,8 +1342,9 @@ def _check_irradiance_planes(planes, rep: Report, where: str):
             if not (isinstance(c, list) and len(c) == 2 and
                     all(isinstance(x, int) and not isinstance(x, bool) and 1 <= x <= 32768 for x in c)):
                 rep.bad("extras", "%s.cells must be 2 integers in [1, 32768]" % at)
-        if "hemisphere" in pl and not isinstance(pl["hemisphere"], bool):
-            rep.bad("extras", "%s.hemisphere must be a boolean" % at)
+        for flag in ("hemisphere", "light_tracing"):
+            if flag in pl and not isinstance(pl[flag], bool):
+                rep.bad("extras", "%s.%s must be a boolean" % (at, flag))
 
 
 def closed_mesh_problems(positions, indices) -> list[str]:
