@@ -20,7 +20,8 @@ include(Dependencies)
 
 # ---------------------------------------------------------------- libfsdiff
 # The library is built in layers, one CMake target each (docs/ARCHITECTURE.md):
-#   core -> diffraction, shaders -> geometry -> render -> io, analysis
+#   core; diffraction, shaders and geometry, each on core alone; render on
+#   those; io and analysis, side by side, on render.
 # A layer sees the headers of the layers it links and of include/fsdiff/,
 # and no others: each layer's folder is reachable only through an include
 # root of its own in the build tree (layers/<name>/<name> -> its folder),
