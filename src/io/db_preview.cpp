@@ -12,7 +12,6 @@ namespace fsdiff {
 
 namespace {
 
-
 // 5 x 7 glyphs, one row per entry, bit 4 the leftmost column: the
 // characters the colour bar's labels need.
 struct Glyph {
