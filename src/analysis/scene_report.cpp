@@ -18,9 +18,6 @@ namespace fsdiff {
 
 namespace {
 
-glm::dvec3 to_double(const vec3& v) {
-    return {v.x, v.y, v.z};
-}
 glm::dvec3 to_glm(const std::array<double, 3>& v) {
     return {v[0], v[1], v[2]};
 }
@@ -66,7 +63,7 @@ void candidate_edge_lengths(const FootprintQuery& query, const Mesh& mesh, unsig
                 if (!non_manifold.insert({a.x, a.y, a.z, b.x, b.y, b.z}).second)
                     continue;
             }
-            const double length = glm::length(to_double(b) - to_double(a));
+            const double length = glm::length(glm::dvec3(b) - glm::dvec3(a));
             if (length > 0.0)
                 lengths.push_back(length);
         }
@@ -81,7 +78,7 @@ CameraReport camera_report(const CameraDesc& c, const SceneRenderDefaults& defau
     r.orthographic = c.orthographic;
     r.yfov_rad = c.yfov;
     r.ymag_m = c.ymag;
-    const glm::dvec3 origin = to_double(vec3(c.to_world[3]));
+    const glm::dvec3 origin = glm::dvec3(vec3(c.to_world[3]));
     r.origin_m = {origin.x, origin.y, origin.z};
     // The resolution render() picks without --resolution (render/sensor.h).
     r.width = defaults.width.value_or(kDefaultImageWidth);
@@ -212,8 +209,8 @@ SceneReport inspect_scene(const Scene& scene, const std::string& scene_name) {
         d.meshes.push_back(mr);
         candidate_edge_lengths(*data.footprint, mesh, m, lengths);
         for (const vec3& p : mesh.positions) {
-            lo = glm::min(lo, to_double(p));
-            hi = glm::max(hi, to_double(p));
+            lo = glm::min(lo, glm::dvec3(p));
+            hi = glm::max(hi, glm::dvec3(p));
         }
     }
     if (!d.enabled) {

@@ -40,21 +40,23 @@ class RenderProgress {
     /// A driver left work unfinished.
     void stop() { stopped_ = true; }
     bool stopped() const { return stopped_.load(); }
+    /// The pixel samples or light rays of the whole render.
+    std::uint64_t total() const { return total_; }
 
     /// Adds a finished item's counters and reports progress (serialised).
     void finished(const WorkCounters& c) {
+        std::lock_guard<std::mutex> lock(mutex_);
         camera_rays_ += c.rays.camera;
         bounce_rays_ += c.rays.bounce;
         shadow_rays_ += c.rays.shadow;
         invalid_ += c.invalid;
-        std::lock_guard<std::mutex> lock(mutex_);
         c.diffraction.add_to(diffraction_);
         sample_max_ = std::max(sample_max_, c.sample_max);
         if (control_ && control_->progress)
             control_->progress(done_ += c.samples, total_);
     }
 
-    /// Totals, once every worker has finished.
+    /// Totals, once every worker has finished (no lock: nothing runs then).
     void totals(RenderStats& stats) const {
         stats.camera_rays = camera_rays_;
         stats.bounce_rays = bounce_rays_;
@@ -68,10 +70,10 @@ class RenderProgress {
     const RenderControl* control_;
     std::uint64_t total_;
     std::atomic<bool> stopped_{false};
-    std::atomic<std::uint64_t> camera_rays_{0}, bounce_rays_{0}, shadow_rays_{0}, invalid_{0};
-    std::mutex mutex_;
-    std::uint64_t done_ = 0;  // under mutex_
-    double sample_max_ = 0;   // under mutex_
+    std::mutex mutex_;  // guards everything below
+    std::uint64_t camera_rays_ = 0, bounce_rays_ = 0, shadow_rays_ = 0, invalid_ = 0;
+    std::uint64_t done_ = 0;
+    double sample_max_ = 0;
     DiffractionStats diffraction_;
 };
 

@@ -74,13 +74,11 @@ bool measure(const detail::SceneData& scene, const IntegratorSettings& integrato
         oversubscribe.emplace(tbb::global_control::max_allowed_parallelism,
                               static_cast<std::size_t>(threads));
     tbb::task_arena arena(threads);
-    const std::uint64_t samples = static_cast<std::uint64_t>(film.width()) *
-                                  static_cast<std::uint64_t>(film.height()) *
-                                  static_cast<std::uint64_t>(spp);
     if (const IrradiancePlane* plane = sensor.light_traced_plane()) {
         std::vector<double> cells;
-        arena.execute(
-            [&] { cells = trace_light_rays(scene, integrator, *plane, seed, samples, progress); });
+        arena.execute([&] {
+            cells = trace_light_rays(scene, integrator, *plane, seed, progress.total(), progress);
+        });
         if (progress.stopped())
             return false;
         film.set_all(cells);
