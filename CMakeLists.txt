@@ -61,6 +61,7 @@ fsdiff_add_layer(geometry src/geometry
             src/geometry/edge_adjacency.cpp
             src/geometry/triangle_distance.cpp
             src/geometry/footprint_query.cpp
+            src/geometry/diffracting_edges.cpp
     PUBLIC_LINKS fsdiff_layer_core
     PRIVATE_LINKS embree)
 
@@ -71,6 +72,7 @@ fsdiff_add_layer(render src/render
             src/render/scene.cpp
             src/render/diffraction_vertex.cpp
             src/render/scatter.cpp
+            src/render/edge_connection.cpp
             src/render/integrator.cpp
             src/render/irradiance_plane.cpp
             src/render/sensor.cpp
@@ -198,6 +200,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/unit/image_io_test.cpp
       tests/unit/determinism_test.cpp
       tests/unit/render_stats_test.cpp
+      tests/unit/edge_connection_test.cpp
       tests/unit/edge_wave_test.cpp
       tests/unit/aperture_test.cpp
       tests/unit/beam_moments_test.cpp

@@ -45,8 +45,10 @@ def main():
     ap.add_argument("--spp", type=int, default=64)
     here = os.path.dirname(os.path.abspath(__file__))
     ap.add_argument("--fsdiff", default=os.path.join(here, "..", "build", "release", "fsdiff"))
-    ap.add_argument("extra", nargs="*", help="further render arguments (after --)")
-    a = ap.parse_args()
+    argv = sys.argv[1:]
+    extra = argv[argv.index("--") + 1:] if "--" in argv else []
+    a = ap.parse_args(argv[:argv.index("--")] if "--" in argv else argv)
+    a.extra = extra
     with tempfile.TemporaryDirectory() as tmp:
         off, _ = render(a.fsdiff, a.scene, a.plane, os.path.join(tmp, "off.exr"), 4, 0,
                         ["--no-diffraction", *a.extra])

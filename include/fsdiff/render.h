@@ -20,6 +20,19 @@ enum class Strategy {
     BsdfOnly,   ///< BSDF sampling only (delta lights are then invisible)
 };
 
+/// Edge connections (docs/ALGORITHM.md section 6b): directions at an
+/// irradiance-plane cell aimed at the points of diffracting edges that
+/// connect it to a light at first order. Experimental and off by default:
+/// they lower the seed-to-seed noise in shadows but are still heavy-tailed
+/// (docs/DIFFRACTION.md, "Edge connections"). Only (the connections and the
+/// cell's light sampling alone) exists so tests and benchmarks can compare
+/// the strategies.
+enum class Connections {
+    Off,   ///< the cell's own directions only
+    Mis,   ///< connections and the cell's own directions, power heuristic
+    Only,  ///< connections only (paths they cannot make are missed)
+};
+
 /// Limits of the settings (shared by the library, the CLI and the scene schema).
 constexpr int kMaxSpp = 1 << 24;
 constexpr int kMaxResolution = 1 << 15;
@@ -34,6 +47,8 @@ struct RenderSettings {
     std::string camera;              ///< camera or camera-node name; empty: the first camera
     int russian_roulette_depth = 3;  ///< paths shorter than this are never terminated early
     Strategy strategy = Strategy::Mis;
+    /// Edge connections at irradiance-plane cells (with diffraction only).
+    Connections connections = Connections::Off;
     /// Replaces the scene's diffraction parameters field by field.
     DiffractionParameters diffraction;
     /// Render as if no material had diffraction enabled.
@@ -73,6 +88,12 @@ struct RenderStats {
     /// a firefly is a sample far above the mean. Both 0 for a light-traced
     /// plane (it has no pixel samples).
     double sample_max = 0, sample_mean = 0;
+    /// What each strategy carried: the sums over all pixel samples of their
+    /// contributions (each as the mean of its channels, the sensor's unit)
+    /// from an irradiance-plane cell's light sampling, from the paths traced
+    /// from the sensor in its own directions (a camera's are all here), and
+    /// from edge connections. 0 for a light-traced plane.
+    double carried_cell_light = 0, carried_paths = 0, carried_connections = 0;
     int threads = 0;
     int width = 0, height = 0, spp = 0, max_depth = 0;
     bool diffraction = false;  ///< the render simulated diffraction

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <map>
+#include <string>
 
 #include "cli/output_paths.h"
 #include "cli/parse.h"
@@ -51,6 +53,13 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
                     "Beam width sigma in wavelengths (default: scene, else 25)");
     cmd->add_flag("--no-diffraction", o.settings.no_diffraction,
                   "Render as if no material had diffraction enabled");
+    const std::map<std::string, Connections> connections{
+        {"mis", Connections::Mis}, {"off", Connections::Off}, {"only", Connections::Only}};
+    cmd->add_option("--connections", o.settings.connections,
+                    "Edge connections at irradiance-plane cells (experimental): off (default), "
+                    "mis, or only (for comparisons)")
+        ->transform(CLI::CheckedTransformer(connections, CLI::ignore_case))
+        ->option_text("mis|off|only");
     cmd->add_option("--exposure", o.exposure, "Preview exposure in stops (default 0)");
     cmd->add_option("--stats", o.stats, "Write timings and ray counts as JSON");
     cmd->add_flag("--progress", o.progress,

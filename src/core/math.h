@@ -24,6 +24,7 @@ constexpr float kPi = 3.14159265358979323846f;
 constexpr float kInvPi = 0.31830988618379067154f;
 constexpr double kPiD = 3.14159265358979323846;
 constexpr double kTwoPiD = 2.0 * kPiD;
+constexpr double kInvPiD = 1.0 / kPiD;
 constexpr float kInvTwoPi = static_cast<float>(1.0 / kTwoPiD);
 
 inline float sqr(float x) {
@@ -37,6 +38,10 @@ inline float clamp01(float x) {
 }
 inline float max_component(const vec3& v) {
     return std::max(v.x, std::max(v.y, v.z));
+}
+/// The mean of the channels, in double (finite inputs; NaN otherwise).
+inline double channel_mean(const Spectrum& s) {
+    return (static_cast<double>(s.x) + static_cast<double>(s.y) + static_cast<double>(s.z)) / 3.0;
 }
 inline float luminance(const Spectrum& s) {
     return 0.2126f * s.x + 0.7152f * s.y + 0.0722f * s.z;

@@ -73,6 +73,9 @@ class FootprintQuery {
     bool gather(const glm::dvec3& p, const glm::dvec3& d, double radius, double half_length,
                 FootprintGather& out, bool keep_without_candidate = false) const;
 
+    /// Mesh `mesh` diffracts; adjacency() and candidate_edges() are only
+    /// valid for such meshes.
+    bool enabled(unsigned mesh) const { return mesh < enabled_.size() && enabled_[mesh]; }
     const EdgeAdjacency& adjacency(unsigned mesh) const { return adjacency_[mesh]; }
     /// Bit i set: edge i of the triangle can be a silhouette.
     std::uint8_t candidate_edges(unsigned mesh, unsigned triangle) const {

@@ -97,13 +97,17 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
     ++counters.camera;
     for (int depth = 0;; ++depth) {
         const RayHit hit = scene.bvh.intersect(path.o, path.d);
+        const bool counts = depth > 0 || start.first_emission;
         if (!hit.valid()) {
-            radiance += path.beta * scene.background;
+            if (counts)
+                radiance += path.beta * scene.background;
             break;
         }
         const Interaction it = make_interaction(scene, hit);
-        if (it.area_light >= 0)
+        if (it.area_light >= 0 && counts)
             radiance += emission_seen(scene, settings, it, path);
+        if (depth == 0)
+            path.beta *= start.continuation_weight;
         if (depth >= settings.max_depth)
             break;
         if (!scatter(scene, settings, Transport::Radiance, it, path, rng, diffraction_counters,

@@ -18,6 +18,8 @@ namespace fsdiff {
 
 struct RayCounters {
     std::uint64_t camera = 0, bounce = 0, shadow = 0;
+    /// Sums of what each strategy carried (fsdiff/render.h RenderStats).
+    double carried_cell_light = 0, carried_paths = 0, carried_connections = 0;
 };
 
 struct DiffractionConfig;
@@ -31,6 +33,10 @@ struct IntegratorSettings {
     /// front faces of diffracting materials may scatter through a lobe
     /// (render/diffraction_vertex.h); needs scene.footprint.
     const DiffractionConfig* diffraction = nullptr;
+    /// Edge connections at irradiance-plane cells, with diffraction.
+    Connections connections = Connections::Off;
+    /// Unique to each render (for caches that live beyond one sample).
+    std::uint64_t render_id = 0;
 };
 
 /// How the path's first ray was chosen, for the MIS weight of emission it
@@ -40,6 +46,12 @@ struct IntegratorSettings {
 struct PathStart {
     bool specular = true;
     float pdf = 0.0f;
+    /// Whether emission or background met by the first ray counts (false:
+    /// that one-segment path belongs to another strategy).
+    bool first_emission = true;
+    /// Multiplies the throughput from the first hit on: the MIS weight of
+    /// the first direction for paths of two or more segments.
+    float continuation_weight = 1.0f;
 };
 
 /// Radiance arriving at o along -d (d: unit direction of the first ray).

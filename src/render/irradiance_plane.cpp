@@ -1,8 +1,12 @@
 #include "render/irradiance_plane.h"
 
+#include <cmath>
+
 #include "core/frame.h"
 #include "core/warp.h"
+#include "render/diffraction_vertex.h"
 #include "render/direct_light.h"
+#include "render/edge_connection.h"
 
 namespace fsdiff {
 
@@ -24,12 +28,52 @@ vec3 IrradiancePlane::point(vec2 r) const {
     return vec3(center_ + sx * size_.x * right_ + sy * size_.y * up_);
 }
 
+namespace {
+
+// The edge connections of the cell a thread is sampling: prepared at the
+// cell's centre on its first sample, reused for the cell's next ones (the
+// scheduler draws a pixel's samples in a row on one thread).
+struct ConnectionCache {
+    std::uint64_t render_id = 0;
+    const IrradiancePlane* plane = nullptr;
+    glm::ivec2 cell{-1};
+    EdgeConnection connection;
+};
+
+const EdgeConnection* connections_for(const detail::SceneData& scene,
+                                      const IntegratorSettings& settings,
+                                      const IrradiancePlane& plane, vec2 r, RayCounters& counters) {
+    if (!settings.diffraction || settings.connections == Connections::Off ||
+        scene.diffracting_edges.empty() || scene.light_sampler.empty())
+        return nullptr;
+    thread_local ConnectionCache cache;
+    const glm::ivec2 cell(static_cast<int>(std::floor(r.x)), static_cast<int>(std::floor(r.y)));
+    if (cache.render_id != settings.render_id || cache.plane != &plane || cache.cell != cell) {
+        const DiffractionConfig& c = *settings.diffraction;
+        const ConnectionBeam beam{kTwoPiD / c.wavelength_m, c.sigma_m, c.footprint_radius()};
+        cache.connection.prepare(scene, beam, plane.point(vec2(cell) + 0.5f), counters);
+        cache.render_id = settings.render_id;
+        cache.plane = &plane;
+        cache.cell = cell;
+    }
+    return &cache.connection;
+}
+
+void add_finite(double& sum, const Spectrum& s) {
+    if (is_finite(s))
+        sum += channel_mean(s);
+}
+
+}  // namespace
+
 Spectrum IrradiancePlane::sample(const detail::SceneData& scene, const IntegratorSettings& settings,
                                  vec2 r, Rng& rng, RayCounters& counters,
                                  DiffractionCounters* dc) const {
     const vec3 x = point(r);
     const vec3 n(normal_);
     const bool hemisphere = hemisphere_;
+    const EdgeConnection* connection = connections_for(scene, settings, *this, r, counters);
+    const bool only_connections = connection && settings.connections == Connections::Only;
     // The sensor's own directional density and "response" (the integrand's
     // weight: cos(theta) on the front hemisphere, or 1 on the sphere).
     const auto pdf_of = [&](const vec3& w) {
@@ -37,17 +81,26 @@ Spectrum IrradiancePlane::sample(const detail::SceneData& scene, const Integrato
             return 1.0f / (4.0f * kPi);
         return std::max(0.0f, glm::dot(w, n)) / kPi;
     };
-    Spectrum e(0.0f);
+    const auto response = [&](const vec3& w) {
+        return hemisphere ? std::max(0.0f, glm::dot(w, n)) : 1.0f;
+    };
+    Spectrum e_light(0.0f);
     if (settings.strategy != Strategy::BsdfOnly && !scene.light_sampler.empty()) {
         const auto respond = [&](const vec3& wi) {
-            const float c = glm::dot(wi, n);
-            if (hemisphere && !(c > 0.0f))
+            const float c = response(wi);
+            if (!(c > 0.0f))
                 return VertexResponse{};
-            return VertexResponse{Spectrum(hemisphere ? c : 1.0f), pdf_of(wi)};
+            // Alone with connections (which leave one-segment paths to it),
+            // light sampling has weight 1.
+            return VertexResponse{Spectrum(c), only_connections ? 0.0f : pdf_of(wi)};
         };
-        e += sample_direct_light(
+        e_light = sample_direct_light(
             scene, settings.strategy, x, [&](const vec3&) { return x; }, respond, rng, counters);
     }
+    add_finite(counters.carried_cell_light, e_light);
+
+    // The cell's own direction; with connections, its paths of two or more
+    // segments share the power heuristic with theirs.
     const vec2 u(rng.uniform(), rng.uniform());
     vec3 w;
     float weight;  // response / density
@@ -61,9 +114,32 @@ Spectrum IrradiancePlane::sample(const detail::SceneData& scene, const Integrato
     PathStart start;
     start.specular = false;
     start.pdf = pdf_of(w);
-    if (!(start.pdf > 0.0f))
-        return e;
-    return e + weight * trace_path(scene, settings, x, glm::normalize(w), rng, counters, dc, start);
+    w = glm::normalize(w);
+    Spectrum e_paths(0.0f);
+    if (start.pdf > 0.0f && !only_connections) {
+        if (connection && !connection->empty())
+            start.continuation_weight = power_heuristic(start.pdf, connection->pdf(scene, x, w));
+        e_paths = weight * trace_path(scene, settings, x, w, rng, counters, dc, start);
+    }
+    add_finite(counters.carried_paths, e_paths);
+
+    Spectrum e_connection(0.0f);
+    if (connection && !connection->empty()) {
+        const double u_entry = rng.uniform_double();
+        const glm::dvec2 uc(rng.uniform_double(), rng.uniform_double());
+        vec3 wc;
+        float pdf_c = 0.0f;
+        const float c = connection->sample(scene, x, u_entry, uc, wc, pdf_c) ? response(wc) : 0.0f;
+        if (c > 0.0f) {
+            PathStart cs;
+            cs.specular = false;
+            cs.first_emission = false;
+            cs.continuation_weight = only_connections ? 1.0f : power_heuristic(pdf_c, pdf_of(wc));
+            e_connection = (c / pdf_c) * trace_path(scene, settings, x, wc, rng, counters, dc, cs);
+        }
+    }
+    add_finite(counters.carried_connections, e_connection);
+    return e_light + e_paths + e_connection;
 }
 
 bool IrradiancePlane::crossing(const vec3& o, const vec3& d, float t_max, std::size_t& cell,

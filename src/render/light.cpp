@@ -34,6 +34,7 @@ class PointLight final : public Light {
     }
     float power(float) const override { return 4.0f * kPi * luminance(intensity_); }
     bool is_delta() const override { return true; }
+    LightAnchor anchor() const override { return {p_, vec3(0.0f), false}; }
 
   private:
     vec3 p_;
@@ -73,6 +74,7 @@ class SpotLight final : public Light {
                luminance(intensity_);
     }
     bool is_delta() const override { return true; }
+    LightAnchor anchor() const override { return {p_, vec3(0.0f), false}; }
 
   private:
     // glTF KHR_lights_punctual's falloff: a linear ramp in cos(angle) from
@@ -116,6 +118,7 @@ class DirectionalLight final : public Light {
         return kPi * scene_radius * scene_radius * luminance(e_);
     }
     bool is_delta() const override { return true; }
+    LightAnchor anchor() const override { return {vec3(0.0f), dir_, true}; }
 
   private:
     vec3 dir_;

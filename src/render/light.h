@@ -36,6 +36,15 @@ struct EmissionSample {
     Spectrum power{0.0f};               ///< W per unit (area x solid angle) density
 };
 
+/// Where a light is, for proposals that aim at it (render/edge_connection.h):
+/// a point light's or spot's position, an area light's centroid, or for a
+/// directional light `direction`, the direction its light travels.
+struct LightAnchor {
+    vec3 position{0.0f};
+    vec3 direction{0.0f};
+    bool at_infinity = false;
+};
+
 class Light {
   public:
     virtual ~Light() = default;
@@ -50,6 +59,7 @@ class Light {
     /// Total emitted power estimate (W), used to choose lights.
     virtual float power(float scene_radius) const = 0;
     virtual bool is_delta() const = 0;
+    virtual LightAnchor anchor() const = 0;
 };
 
 std::unique_ptr<Light> make_point_light(const vec3& position, const Spectrum& intensity);
@@ -70,6 +80,7 @@ class AreaLight final : public Light {
                                    float scene_radius) const override;
     float power(float scene_radius) const override;
     bool is_delta() const override { return false; }
+    LightAnchor anchor() const override { return {(v0_ + v1_ + v2_) / 3.0f, vec3(0.0f), false}; }
 
     /// Radiance leaving the triangle towards direction w (pointing away from it).
     Spectrum emitted(const vec3& w) const;

@@ -49,6 +49,9 @@ class RenderProgress {
         camera_rays_ += c.rays.camera;
         bounce_rays_ += c.rays.bounce;
         shadow_rays_ += c.rays.shadow;
+        carried_[0] += c.rays.carried_cell_light;
+        carried_[1] += c.rays.carried_paths;
+        carried_[2] += c.rays.carried_connections;
         invalid_ += c.invalid;
         c.diffraction.add_to(diffraction_);
         sample_max_ = std::max(sample_max_, c.sample_max);
@@ -61,6 +64,9 @@ class RenderProgress {
         stats.camera_rays = camera_rays_;
         stats.bounce_rays = bounce_rays_;
         stats.shadow_rays = shadow_rays_;
+        stats.carried_cell_light = carried_[0];
+        stats.carried_paths = carried_[1];
+        stats.carried_connections = carried_[2];
         stats.invalid_samples = invalid_;
         stats.diffraction_stats = diffraction_;
         stats.sample_max = sample_max_;
@@ -74,6 +80,7 @@ class RenderProgress {
     std::uint64_t camera_rays_ = 0, bounce_rays_ = 0, shadow_rays_ = 0, invalid_ = 0;
     std::uint64_t done_ = 0;
     double sample_max_ = 0;
+    double carried_[3] = {0, 0, 0};
     DiffractionStats diffraction_;
 };
 

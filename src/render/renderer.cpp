@@ -6,6 +6,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <optional>
@@ -120,6 +121,9 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
     integrator.max_depth = r.max_depth;
     integrator.russian_roulette_depth = settings.russian_roulette_depth;
     integrator.strategy = settings.strategy;
+    integrator.connections = settings.connections;
+    static std::atomic<std::uint64_t> renders{0};
+    integrator.render_id = ++renders;
     if (r.diffracting)
         integrator.diffraction = &r.diffraction;
 

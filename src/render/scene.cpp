@@ -83,8 +83,11 @@ void finalize(SceneData& scene) {
             diffracting_triangles += scene.meshes[m].triangles.size();
         }
     scene.footprint.reset();
-    if (diffracting_meshes > 0)
+    scene.diffracting_edges.clear();
+    if (diffracting_meshes > 0) {
         scene.footprint = std::make_unique<FootprintQuery>(scene.bvh, scene.meshes, diffracting);
+        scene.diffracting_edges = collect_diffracting_edges(scene.meshes, *scene.footprint);
+    }
     scene.summary.diffracting_meshes = diffracting_meshes;
     scene.summary.diffracting_triangles = diffracting_triangles;
     scene.summary.diffracting_materials = 0;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fsdiff/scene.h"
+#include "geometry/diffracting_edges.h"
 #include "geometry/embree_scene.h"
 #include "geometry/footprint_query.h"
 #include "geometry/mesh.h"
@@ -54,6 +55,8 @@ struct SceneData {
     /// Edge adjacency and the footprint query over the meshes whose material
     /// diffracts; null when none does (the plain path tracer).
     std::unique_ptr<FootprintQuery> footprint;
+    /// The candidate edges of those meshes, for edge connections.
+    std::vector<DiffractingEdge> diffracting_edges;
 
     float scene_radius() const { return 0.5f * glm::length(bounds_max - bounds_min); }
 };

@@ -19,7 +19,9 @@ class CameraSensor final : public Sensor {
                       vec2 raster, Rng& rng, RayCounters& counters,
                       DiffractionCounters* dc) const override {
         const CameraRay ray = camera_.generate(raster);
-        return trace_path(scene, settings, ray.o, ray.d, rng, counters, dc);
+        const Spectrum l = trace_path(scene, settings, ray.o, ray.d, rng, counters, dc);
+        counters.carried_paths += channel_mean(l);
+        return l;
     }
 
     std::pair<std::string, std::string> kind_and_name() const override {

@@ -1,0 +1,237 @@
+#include "render/edge_connection.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/discrete_cdf.h"
+#include "render/light.h"
+
+namespace fsdiff {
+
+namespace {
+
+using glm::dvec3;
+
+// One entry's proposal at a point x: the face's frame, the truncated
+// Cauchy along the edge and the truncated exponential into the face.
+struct Placement {
+    dvec3 a, u, n, m, e;  // e: the stationary point
+    double length = 0;
+    double t_star = 0;
+    double gamma[2] = {0, 0}, cdf_lo[2] = {0, 0}, cdf_mass[2] = {0, 0};  // narrow, wide
+    double foreshortening = 1;                                           // h_perp / h
+    double h_scale = 0, h_mass = 0, h_max = 0;
+    double r_xe = 0, r_ey = 0, sin_beta = 0, deflection = 0;
+    bool at_infinity = false;
+};
+
+bool place(const DiffractingEdge& edge, int face, const LightAnchor& light, const dvec3& x,
+           const ConnectionBeam& beam, Placement& p) {
+    p.a = edge.a;
+    p.u = edge.u;
+    p.n = edge.face[face].n;
+    p.m = edge.face[face].m;
+    p.length = edge.length;
+    const dvec3 rel = x - p.a;
+    const double z_x = glm::dot(rel, p.u);
+    const double rho_x = glm::length(rel - z_x * p.u);
+    if (!(rho_x > 1e-9))
+        return false;
+    p.at_infinity = light.at_infinity;
+    if (light.at_infinity) {
+        const dvec3 l(light.direction);
+        const double c = glm::dot(l, p.u);
+        const double s = std::sqrt(std::max(0.0, 1.0 - c * c));
+        if (!(s > 1e-6))
+            return false;
+        p.t_star = z_x - rho_x * c / s;
+    } else {
+        const dvec3 ry = dvec3(light.position) - p.a;
+        const double z_y = glm::dot(ry, p.u);
+        const double rho_y = glm::length(ry - z_y * p.u);
+        p.t_star = (rho_x * z_y + rho_y * z_x) / (rho_x + rho_y);
+    }
+    p.e = p.a + p.t_star * p.u;
+    p.r_xe = glm::length(x - p.e);
+    p.sin_beta = rho_x / p.r_xe;
+    const dvec3 to_x = (x - p.e) / p.r_xe;
+    dvec3 from_light;
+    double along;  // dt sin^2(beta) k sigma
+    if (light.at_infinity) {
+        from_light = dvec3(light.direction);
+        along = p.r_xe;
+    } else {
+        p.r_ey = glm::length(p.e - dvec3(light.position));
+        if (!(p.r_ey > 1e-9))
+            return false;
+        from_light = (p.e - dvec3(light.position)) / p.r_ey;
+        along = p.r_xe * p.r_ey / (p.r_xe + p.r_ey);
+    }
+    p.deflection = std::acos(std::clamp(glm::dot(from_light, to_x), -1.0, 1.0));
+    const double dt = along / (beam.k * beam.sigma * p.sin_beta * p.sin_beta);
+    p.gamma[0] = std::max(0.5 * dt, 1e-9 * (p.length + 1.0));
+    p.gamma[1] = kConnectionWideScale * p.gamma[0];
+    for (int c = 0; c < 2; ++c) {
+        const auto cauchy_cdf = [&](double t) {
+            return std::atan((t - p.t_star) / p.gamma[c]) * kInvPiD + 0.5;
+        };
+        p.cdf_lo[c] = cauchy_cdf(0.0);
+        p.cdf_mass[c] = cauchy_cdf(p.length) - p.cdf_lo[c];
+        if (!(p.cdf_mass[c] > 1e-9))
+            return false;
+    }
+    const double md = glm::dot(p.m, -to_x);
+    p.foreshortening = std::max(std::sqrt(std::max(0.0, 1.0 - md * md)), 0.5);
+    p.h_scale = kConnectionDepthSigmas * beam.sigma;
+    p.h_max = beam.footprint_radius / p.foreshortening;
+    p.h_mass = -std::expm1(-p.h_max / p.h_scale);
+    return true;
+}
+
+// Density per unit area of the face's plane at (t, h).
+double area_density(const Placement& p, double t, double h) {
+    if (!(t >= 0.0 && t <= p.length && h >= 0.0 && h <= p.h_max))
+        return 0.0;
+    double pdf_t = 0;
+    for (int c = 0; c < 2; ++c) {
+        const double s = (t - p.t_star) / p.gamma[c];
+        pdf_t += 0.5 * kInvPiD / (p.gamma[c] * (1.0 + s * s)) / p.cdf_mass[c];
+    }
+    const double pdf_h = std::exp(-h / p.h_scale) / (p.h_scale * p.h_mass);
+    return pdf_t * pdf_h;
+}
+
+// Solid-angle density at x of direction w (unit) under one placement.
+double direction_density(const Placement& p, const dvec3& x, const dvec3& w) {
+    const double cos_q = glm::dot(p.n, w);
+    if (!(std::abs(cos_q) > 1e-12))
+        return 0.0;
+    const double s = glm::dot(p.n, p.a - x) / cos_q;
+    if (!(s > 0.0))
+        return 0.0;
+    const dvec3 q = x + s * w - p.a;
+    const double density = area_density(p, glm::dot(q, p.u), glm::dot(q, p.m));
+    return density > 0.0 ? density * s * s / std::abs(cos_q) : 0.0;
+}
+
+// The face of `edge` that is a silhouette seen from x: the one x is in
+// front of, when the other (if any) faces away; -1 if none.
+int silhouette_face(const DiffractingEdge& edge, const dvec3& x) {
+    const auto fronts = [&](int f) { return glm::dot(edge.face[f].n, x - edge.a) > 0.0; };
+    if (edge.faces == 1)
+        return fronts(0) ? 0 : -1;
+    const bool f0 = fronts(0), f1 = fronts(1);
+    if (f0 == f1)
+        return -1;
+    return f0 ? 0 : 1;
+}
+
+// A point just off the edge at its stationary point, outside the solid.
+vec3 off_edge(const DiffractingEdge& edge, const Placement& p, const ConnectionBeam& beam) {
+    dvec3 out = -edge.face[0].m;
+    if (edge.faces == 2) {
+        out = -(edge.face[0].m + edge.face[1].m);
+        const double len = glm::length(out);
+        out = len > 1e-6 ? out / len : edge.face[0].n;
+    }
+    const double scale = std::max({std::abs(p.e.x), std::abs(p.e.y), std::abs(p.e.z), 1.0});
+    return vec3(p.e + std::max(0.02 * beam.sigma, 1e-5 * scale) * out);
+}
+
+bool visible(const detail::SceneData& scene, const vec3& from, const vec3& to) {
+    return !scene.bvh.occluded(from, to - from, 0.9999f);
+}
+
+}  // namespace
+
+void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBeam& beam,
+                             const vec3& x0, RayCounters& counters) {
+    entries_.clear();
+    cdf_.clear();
+    beam_ = beam;
+    const dvec3 x(x0);
+    for (std::size_t l = 0; l < scene.lights.size(); ++l) {
+        const float pmf = scene.light_sampler.pmf(l);
+        if (!(pmf > 0.0f))
+            continue;
+        const LightAnchor anchor = scene.lights[l]->anchor();
+        const std::size_t first = entries_.size();
+        double sum = 0;
+        for (std::size_t j = 0; j < scene.diffracting_edges.size(); ++j) {
+            const DiffractingEdge& edge = scene.diffracting_edges[j];
+            const int face = silhouette_face(edge, x);
+            Placement p;
+            if (face < 0 || !place(edge, face, anchor, x, beam, p) || p.cdf_mass[0] < 0.05)
+                continue;
+            const vec3 q = off_edge(edge, p, beam);
+            counters.shadow += 2;
+            if (!visible(scene, x0, q))
+                continue;
+            const bool lit = anchor.at_infinity ? !scene.bvh.occluded(q, -anchor.direction)
+                                                : visible(scene, q, anchor.position);
+            if (!lit)
+                continue;
+            const double spread = anchor.at_infinity ? p.r_xe : p.r_xe * p.r_ey * (p.r_xe + p.r_ey);
+            const double w = 1.0 / (spread * p.sin_beta * p.sin_beta *
+                                    (p.deflection * p.deflection +
+                                     kConnectionDeflectionFloor * kConnectionDeflectionFloor));
+            if (!(w > 0.0) || !std::isfinite(w))
+                continue;
+            entries_.push_back({static_cast<std::uint32_t>(j), static_cast<std::uint32_t>(l),
+                                static_cast<std::uint8_t>(face), w});
+            sum += w;
+        }
+        for (std::size_t i = first; i < entries_.size(); ++i)
+            entries_[i].probability *= static_cast<double>(pmf) / sum;
+    }
+    double total = 0;
+    for (const Entry& e : entries_)
+        total += e.probability;
+    cdf_.reserve(entries_.size() + 1);
+    cdf_.push_back(0.0);
+    for (Entry& e : entries_) {
+        e.probability /= total;
+        cdf_.push_back(cdf_.back() + e.probability);
+    }
+    if (!entries_.empty())
+        cdf_.back() = 1.0;
+}
+
+bool EdgeConnection::sample(const detail::SceneData& scene, const vec3& x, double u_entry,
+                            glm::dvec2 u, vec3& w, float& pdf) const {
+    if (entries_.empty())
+        return false;
+    const Entry& entry = entries_[find_cdf_bin(cdf_.data(), entries_.size(), u_entry)];
+    const dvec3 xd(x);
+    Placement p;
+    if (!place(scene.diffracting_edges[entry.edge], entry.face, scene.lights[entry.light]->anchor(),
+               xd, beam_, p))
+        return false;
+    const int c = u.x < 0.5 ? 0 : 1;  // the narrow or the wide Cauchy, 1/2 each
+    const double uc = c == 0 ? 2.0 * u.x : 2.0 * u.x - 1.0;
+    const double t = std::clamp(
+        p.t_star + p.gamma[c] * std::tan(kPiD * (p.cdf_lo[c] + uc * p.cdf_mass[c] - 0.5)), 0.0,
+        p.length);
+    const double h = -p.h_scale * std::log1p(-u.y * p.h_mass);
+    const dvec3 to = p.a + t * p.u + h * p.m - xd;
+    const double len = glm::length(to);
+    if (!(len > 0.0))
+        return false;
+    w = vec3(to / len);
+    pdf = this->pdf(scene, x, w);
+    return pdf > 0.0f;
+}
+
+float EdgeConnection::pdf(const detail::SceneData& scene, const vec3& x, const vec3& w) const {
+    const dvec3 xd(x), wd = glm::normalize(dvec3(w));
+    double sum = 0;
+    for (const Entry& entry : entries_) {
+        Placement p;
+        if (place(scene.diffracting_edges[entry.edge], entry.face,
+                  scene.lights[entry.light]->anchor(), xd, beam_, p))
+            sum += entry.probability * direction_density(p, xd, wd);
+    }
+    return static_cast<float>(sum);
+}
+
+}  // namespace fsdiff

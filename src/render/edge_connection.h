@@ -1,0 +1,101 @@
+// Edge connections (docs/ALGORITHM.md section 6b): a proposal for the
+// direction of a sensor's ray that aims at the points of the scene's
+// diffracting edges through which light from a light reaches the sensor
+// point x at first order, so that paths into geometric shadows are
+// constructed on purpose instead of found by chance.
+//
+// The proposal. For a light anchored at y (render/light.h LightAnchor) and a
+// straight edge a + t u, 0 <= t <= L, the stationary (Keller-cone) point
+// t* is where the rays y -> e and e -> x make the same angle with u. In
+// coordinates along the edge (z) and distance from its line (rho) it is in
+// closed form, t* = (rho_x z_y + rho_y z_x) / (rho_x + rho_y) (for a
+// directional light travelling along l: z_x - rho_x cos(beta) / sin(beta),
+// cos(beta) = l . u). Along the edge the lobe of a beam of width sigma is
+// about 1 / (k sigma) wide in direction cosines, which is
+//   dt = r_xe r_ey / ((r_xe + r_ey) k sigma sin^2(beta))
+// along the edge (r_ey -> infinity for a directional light). The proposal
+// draws t from a Cauchy density centred on t* with scale dt / 2 (half the
+// time; else kConnectionWideScale times wider), truncated to the edge, and a distance h from the
+// edge into the face x sees, with h_perp = h sqrt(1 - (m . d*)^2) (the distance across the beam, d*
+// the direction from x to the stationary point) exponential with scale kConnectionDepthSigmas sigma
+// truncated to [0, R_f] (the lobe's edge term falls like exp(-h_perp^2 / 2 sigma^2); beyond R_f
+// there is no lobe). The point q = a + t u + h m on the face's plane gives the direction w = (q -
+// x) / |q - x|; its density per unit solid angle at x is
+//   pdf_w = pdf_t pdf_h |q - x|^2 / |n . w|.
+// The proposal is this over (light, edge) entries chosen with fixed
+// probabilities, so its density can be evaluated for any direction: the
+// ray x + s w crosses each entry's face plane at one q.
+//
+// Entries. prepare() lists, for a reference point x0 (an irradiance-plane
+// cell's centre), the (light, edge) pairs whose edge is a silhouette seen
+// from x0 (exactly one of its faces fronts x0), whose stationary point lies
+// on the edge (within the Cauchy's reach) and is visible from x0 and from
+// the light (two shadow rays, just off the edge). Each gets a probability
+// pmf(light) w / sum w with w an estimate of the edge's first-order power
+// (UTD's spreading and the 1/delta^2 fall-off of the diffraction
+// coefficient with the deflection delta):
+//   w = 1 / (r_xe r_ey (r_xe + r_ey) sin^2(beta) (delta^2 + delta0^2)).
+// Probabilities depend on x0 only; t*, dt and the face geometry are
+// recomputed at each sample's own x, identically in sample() and pdf().
+//
+// Whatever the ray from x meets is then scattered by the path tracer as
+// always (a lobe at the hit, its next-event estimation); the proposal only
+// changes the density of the first direction, and the sensor combines it
+// with its own sampling by MIS (render/irradiance_plane.cpp).
+//
+// Units: metres, radians, densities per unit solid angle.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/math.h"
+#include "render/integrator.h"
+#include "render/scene_data.h"
+
+namespace fsdiff {
+
+/// Scale of the proposal's distance from the edge, in beam sigmas.
+constexpr double kConnectionDepthSigmas = 0.3;
+/// The proposal along the edge is a mixture, 1/2 each, of Cauchy densities
+/// of scale dt / 2 and this many times wider (defensive: the lobe's
+/// along-edge profile is only estimated).
+constexpr double kConnectionWideScale = 10.0;
+/// delta0 of the entries' weights, rad.
+constexpr double kConnectionDeflectionFloor = 0.05;
+
+/// The beam's parameters the proposal needs (from DiffractionConfig).
+struct ConnectionBeam {
+    double k = 0;                 ///< wavenumber, rad/m
+    double sigma = 0;             ///< beam sigma, m
+    double footprint_radius = 0;  ///< R_f, m
+};
+
+class EdgeConnection {
+  public:
+    /// Lists the entries for reference point x0 (world, m): two shadow rays
+    /// per edge whose stationary point lies on it, counted in `counters`.
+    void prepare(const detail::SceneData& scene, const ConnectionBeam& beam, const vec3& x0,
+                 RayCounters& counters);
+    bool empty() const { return entries_.empty(); }
+    std::size_t size() const { return entries_.size(); }
+
+    /// A direction at x (world, m) from three uniform numbers; false if the
+    /// chosen entry has no placement at x. `pdf` is pdf(x, w).
+    bool sample(const detail::SceneData& scene, const vec3& x, double u_entry, glm::dvec2 u,
+                vec3& w, float& pdf) const;
+    /// The proposal's density per unit solid angle of direction w (unit) at x.
+    float pdf(const detail::SceneData& scene, const vec3& x, const vec3& w) const;
+
+  private:
+    struct Entry {
+        std::uint32_t edge = 0, light = 0;
+        std::uint8_t face = 0;
+        double probability = 0;
+    };
+    std::vector<Entry> entries_;
+    std::vector<double> cdf_;
+    ConnectionBeam beam_;
+};
+
+}  // namespace fsdiff
