@@ -62,6 +62,7 @@ fsdiff_add_layer(geometry src/geometry
             src/geometry/triangle_distance.cpp
             src/geometry/footprint_query.cpp
             src/geometry/diffracting_edges.cpp
+            src/geometry/resting_edges.cpp
     PUBLIC_LINKS fsdiff_layer_core
     PRIVATE_LINKS embree)
 
@@ -201,6 +202,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/unit/determinism_test.cpp
       tests/unit/render_stats_test.cpp
       tests/unit/edge_connection_test.cpp
+      tests/unit/resting_edges_test.cpp
       tests/unit/edge_wave_test.cpp
       tests/unit/aperture_test.cpp
       tests/unit/beam_moments_test.cpp

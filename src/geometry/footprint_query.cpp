@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "geometry/resting_edges.h"
 #include "geometry/triangle_distance.h"
 
 namespace fsdiff {
@@ -64,12 +65,38 @@ FootprintTriangle footprint_triangle(const Mesh& mesh, const EdgeAdjacency& adja
     return ft;
 }
 
+// Edge i of triangle t (neighbour `other`, or a negative code) rests on
+// another surface: one of its faces continues flush beyond it.
+bool FootprintQuery::edge_rests(const Mesh& mesh, std::size_t t, int i, int other) const {
+    const glm::dvec3 a = vertex(mesh, static_cast<unsigned>(t), i);
+    const glm::dvec3 b = vertex(mesh, static_cast<unsigned>(t), (i + 1) % 3);
+    const glm::dvec3 u = glm::normalize(b - a);
+    const auto rests = [&](std::size_t face) {
+        const glm::dvec3 area(to_double(mesh.area_normal(face)));
+        const double len = glm::length(area);
+        if (!(len > 0.0))
+            return false;
+        const glm::dvec3 n = area / len;
+        const glm::uvec3 tri = mesh.triangles[face];
+        const glm::dvec3 centroid =
+            (to_double(mesh.positions[tri.x]) + to_double(mesh.positions[tri.y]) +
+             to_double(mesh.positions[tri.z])) /
+            3.0;
+        glm::dvec3 m = glm::cross(n, u);
+        if (glm::dot(m, centroid - a) < 0.0)
+            m = -m;
+        return face_rests_beyond_edge(scene_, a, b, n, m);
+    };
+    return rests(t) || (other >= 0 && rests(static_cast<std::size_t>(other)));
+}
+
 FootprintQuery::FootprintQuery(const EmbreeScene& scene, const std::vector<Mesh>& meshes,
                                const std::vector<bool>& diffracting, float feature_angle)
     : scene_(scene), meshes_(meshes), enabled_(diffracting) {
     enabled_.resize(meshes.size(), false);
     adjacency_.resize(meshes.size());
     candidates_.resize(meshes.size());
+    resting_.resize(meshes.size());
     const float cos_feature = std::cos(feature_angle);
     for (std::size_t m = 0; m < meshes.size(); ++m) {
         if (!enabled_[m])
@@ -77,6 +104,7 @@ FootprintQuery::FootprintQuery(const EmbreeScene& scene, const std::vector<Mesh>
         const Mesh& mesh = meshes[m];
         adjacency_[m] = build_edge_adjacency(mesh, feature_angle);
         candidates_[m].assign(mesh.triangles.size(), 0);
+        resting_[m].assign(mesh.triangles.size(), 0);
         for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
             const vec3 n = mesh.area_normal(t);
             for (int i = 0; i < 3; ++i) {
@@ -86,6 +114,10 @@ FootprintQuery::FootprintQuery(const EmbreeScene& scene, const std::vector<Mesh>
                     const vec3 no = mesh.area_normal(static_cast<std::size_t>(other));
                     const float len = glm::length(n) * glm::length(no);
                     candidate = !(len > 0.0f) || glm::dot(n, no) < cos_feature * len;
+                }
+                if (candidate && edge_rests(mesh, t, i, other)) {
+                    resting_[m][t] |= static_cast<std::uint8_t>(1u << i);
+                    candidate = false;
                 }
                 if (candidate)
                     candidates_[m][t] |= static_cast<std::uint8_t>(1u << i);
@@ -147,9 +179,16 @@ bool FootprintQuery::gather(const glm::dvec3& p, const glm::dvec3& d, double rad
             out.hits.push_back(maybe[i]);
     }
     out.triangles.reserve(out.hits.size());
-    for (const FootprintHit& h : out.hits)
-        out.triangles.push_back(
-            footprint_triangle(meshes_[h.mesh], adjacency_[h.mesh], h.triangle));
+    for (const FootprintHit& h : out.hits) {
+        const Mesh& mesh = meshes_[h.mesh];
+        FootprintTriangle ft = footprint_triangle(mesh, adjacency_[h.mesh], h.triangle);
+        // A resting edge is passed as if its neighbour were coplanar: never
+        // a silhouette (geometry/resting_edges.h).
+        for (int i = 0; i < 3; ++i)
+            if ((resting_[h.mesh][h.triangle] >> i) & 1u)
+                ft.neighbour_normal[i] = to_double(mesh.area_normal(h.triangle));
+        out.triangles.push_back(ft);
+    }
     return state.found;
 }
 

@@ -82,12 +82,21 @@ class FootprintQuery {
         return candidates_[mesh][triangle];
     }
 
+    /// Bit i set: edge i of the triangle rests on another surface and never
+    /// diffracts (geometry/resting_edges.h); it is then not a candidate.
+    std::uint8_t resting_edges(unsigned mesh, unsigned triangle) const {
+        return resting_[mesh][triangle];
+    }
+
   private:
+    bool edge_rests(const Mesh& mesh, std::size_t t, int i, int other) const;
+
     const EmbreeScene& scene_;
     const std::vector<Mesh>& meshes_;
     std::vector<bool> enabled_;
     std::vector<EdgeAdjacency> adjacency_;
     std::vector<std::vector<std::uint8_t>> candidates_;
+    std::vector<std::vector<std::uint8_t>> resting_;
 };
 
 }  // namespace fsdiff

@@ -44,7 +44,9 @@ glm::dvec3 d3(const std::array<double, 3>& v) {
 
 // The lobe from every triangle of every mesh within R_f of the capsule's
 // axis, found by testing each one, mesh by mesh: what the pattern must
-// reproduce to the last bit.
+// reproduce to the last bit. Edges that rest on another surface are passed
+// as the query passes them (geometry/resting_edges.h; tested on their own
+// in resting_edges_test.cpp).
 diffraction::Lobe brute_force_lobe(const Scene& scene, const PatternBeam& b,
                                    std::size_t& triangles) {
     const detail::SceneData& data = scene.data();
@@ -56,15 +58,22 @@ diffraction::Lobe brute_force_lobe(const Scene& scene, const PatternBeam& b,
     const double radius = 3 * b.sigma_m, half = kFootprintDepthRadii * radius;
     const glm::dvec3 s0 = beam.p - half * beam.d, s1 = beam.p + half * beam.d;
     std::vector<diffraction::FootprintTriangle> footprint;
-    for (const Mesh& mesh : data.meshes) {
+    const FootprintQuery query(data.bvh, data.meshes, std::vector<bool>(data.meshes.size(), true));
+    for (unsigned m = 0; m < data.meshes.size(); ++m) {
+        const Mesh& mesh = data.meshes[m];
         const EdgeAdjacency adjacency = build_edge_adjacency(mesh);
         for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
             const auto v = [&](int i) {
                 const vec3 p = mesh.positions[mesh.triangles[t][i]];
                 return glm::dvec3(p.x, p.y, p.z);
             };
-            if (squared_distance_segment_triangle(s0, s1, v(0), v(1), v(2)) <= radius * radius)
-                footprint.push_back(footprint_triangle(mesh, adjacency, t));
+            if (!(squared_distance_segment_triangle(s0, s1, v(0), v(1), v(2)) <= radius * radius))
+                continue;
+            diffraction::FootprintTriangle ft = footprint_triangle(mesh, adjacency, t);
+            for (int i = 0; i < 3; ++i)
+                if ((query.resting_edges(m, static_cast<unsigned>(t)) >> i) & 1u)
+                    ft.neighbour_normal[i] = glm::dvec3(mesh.area_normal(t));
+            footprint.push_back(ft);
         }
     }
     triangles = footprint.size();
