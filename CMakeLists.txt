@@ -221,6 +221,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/render/diffraction_render_test.cpp
       tests/render/light_tracing_test.cpp
       tests/render/slit_test.cpp
+      tests/render/edge_connection_render_test.cpp
   )
   target_include_directories(fsdiff_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(fsdiff_tests PRIVATE fsdiff_internal Catch2::Catch2)

@@ -1,0 +1,75 @@
+// Edge connections in a render (render/edge_connection.h,
+// render/irradiance_plane.cpp): with them (MIS with the cells' own
+// directions) and without, the same irradiance in a shadow, and the share
+// each strategy carried.
+#include <catch2/catch.hpp>
+
+#include "fsdiff/render.h"
+#include "tests/render/render_stats.h"
+#include "tests/support/scene_builder.h"
+#include "tests/support/stats.h"
+
+using namespace fsdiff;
+
+TEST_CASE("edge connections: with MIS and without, the same light around a corner",
+          "[stat][render][diffraction]") {
+    // A point light and cells around a building's corner, at first order
+    // (max_depth 1). A wide beam (lambda = 1 m, sigma = 1 lambda) makes the
+    // lobe broad enough along the edge that the cells' own directions find
+    // it, so the estimator without connections converges, and connections
+    // carry a large share of the light with them. (Connections alone are
+    // heavy-tailed in this broad-lobe regime, where their Cauchy along the
+    // edge is narrower than the lobe, so they are not compared alone: runs
+    // with three seed sets gave 2.9, 3.5 and 14.9 (one firefly) against
+    // 4.1-4.6 for the other two, in units of 1e-6 W m^-2.)
+    test::SceneBuilder b;
+    const int wall = b.material(make_lambert(Spectrum(0.0f)));
+    b.set_diffraction(wall);
+    b.box_solid(vec3(-10, 0, -5), vec3(10, 15, 5), wall);
+    b.point_light(vec3(0, 5, -40), Spectrum(1.0f));
+    // Beside the building's left side, behind its front-left corner.
+    b.irradiance_plane("map", {-13, 1.5, 14}, {0, 1, 0}, {0, 0, -1}, {6, 16}, {3, 8});
+    b.data().defaults.diffraction.wavelength_m = 1.0;
+    b.data().defaults.diffraction.sigma_wavelengths = 1.0;
+    const auto scene = b.build();
+    auto render_with = [&](Connections c, std::uint64_t seed, RenderStats* stats,
+                           bool diffraction = true) {
+        RenderSettings s;
+        s.irradiance_plane = "map";
+        s.spp = 131072;
+        s.max_depth = 1;
+        s.seed = seed;
+        s.connections = c;
+        s.no_diffraction = !diffraction;
+        return render(*scene, s, stats);
+    };
+    RenderStats with_stats, without_stats;
+    const Image with = render_with(Connections::Mis, 1, &with_stats);
+    const Image without = render_with(Connections::Off, 2, &without_stats);
+    const Image plain = render_with(Connections::Off, 3, nullptr, false);
+    INFO("carried with connections: cell light " << with_stats.carried_cell_light << ", paths "
+                                                 << with_stats.carried_paths << ", connections "
+                                                 << with_stats.carried_connections);
+    CHECK(without_stats.carried_connections == 0.0);
+    CHECK(with_stats.carried_connections > 0.0);
+    CHECK(with_stats.carried_cell_light > 0.0);
+    // All shadow cells as one region (their mean is that of the cells
+    // nearer the shadow boundary: the deeper ones are 1e-5 as bright).
+    RunningStats level, diff;
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 3; ++x)
+            if (plain.at(x, y, 0) == 0.0f) {  // the geometric shadow
+                level.add(static_cast<double>(without.at(x, y, 0)));
+                diff.add(static_cast<double>(with.at(x, y, 0)) -
+                         static_cast<double>(without.at(x, y, 0)));
+            }
+    REQUIRE(level.count() >= 10);
+    const TTestResult t = t_test(diff, 0.0);
+    INFO(level.count() << " shadow cells: without " << level.mean() << ", with differs by "
+                       << diff.mean() << " +- " << diff.std_error() << ", p = " << t.p_value);
+    CHECK(t.p_value > 0.01);
+    CHECK(level.mean() > 0.0);
+    // Power: a 30 % bias is 3 standard errors; counting the connections'
+    // paths twice would be about +80 % (they carry that share).
+    CHECK(diff.std_error() < 0.1 * level.mean());
+}
