@@ -73,3 +73,25 @@ TEST_CASE("edge connections: with MIS and without, the same light around a corne
     // paths twice would be about +80 % (they carry that share).
     CHECK(diff.std_error() < 0.1 * level.mean());
 }
+
+TEST_CASE("edge connections: the same image for any thread count", "[render][diffraction]") {
+    // Each thread prepares the entries of the cells it samples (a cell's
+    // sample ranges may run on different threads): deterministic per cell.
+    test::SceneBuilder b;
+    const int wall = b.material(make_lambert(Spectrum(0.0f)));
+    b.set_diffraction(wall);
+    b.box_solid(vec3(-10, 0, -5), vec3(10, 15, 5), wall);
+    b.point_light(vec3(0, 5, -40), Spectrum(1.0f));
+    b.irradiance_plane("map", {0, 1.5, 16}, {0, 1, 0}, {0, 0, -1}, {40, 20}, {12, 6});
+    b.data().defaults.diffraction.wavelength_m = wavelength_of_frequency(3.5e9);
+    const auto scene = b.build();
+    RenderSettings s;
+    s.irradiance_plane = "map";
+    s.spp = 40;
+    s.connections = Connections::Mis;
+    s.threads = 1;
+    const Image one = render(*scene, s);
+    s.threads = 3;
+    const Image three = render(*scene, s);
+    CHECK(one.pixels == three.pixels);
+}
