@@ -145,7 +145,7 @@ bool visible(const detail::SceneData& scene, const vec3& from, const vec3& to) {
 }  // namespace
 
 void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBeam& beam,
-                             const vec3& x0, RayCounters& counters) {
+                             const vec3& x0, RayCounters& counters, bool skip_seen_lights) {
     entries_.clear();
     cdf_.clear();
     beam_ = beam;
@@ -155,6 +155,16 @@ void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBea
         if (!(pmf > 0.0f))
             continue;
         const LightAnchor anchor = scene.lights[l]->anchor();
+        // A cell that sees the light gets its diffracted light beside the
+        // direct light, found well enough by its own directions: no entries
+        // (and no cost per sample) for it.
+        if (skip_seen_lights) {
+            ++counters.shadow;
+            const bool seen = anchor.at_infinity ? !scene.bvh.occluded(x0, -anchor.direction)
+                                                 : visible(scene, x0, anchor.position);
+            if (seen)
+                continue;
+        }
         const std::size_t first = entries_.size();
         double sum = 0;
         for (std::size_t j = 0; j < scene.diffracting_edges.size(); ++j) {

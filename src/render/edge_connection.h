@@ -27,7 +27,10 @@
 // ray x + s w crosses each entry's face plane at one q.
 //
 // Entries. prepare() lists, for a reference point x0 (an irradiance-plane
-// cell's centre), the (light, edge) pairs whose edge is a silhouette seen
+// cell's centre) and each light x0 does not see directly (where it does,
+// the diffracted light beside the direct light is left to the cell's own
+// directions, and connections cost nothing per sample), the (light, edge)
+// pairs whose edge is a silhouette seen
 // from x0 (exactly one of its faces fronts x0), whose stationary point lies
 // on the edge (within the Cauchy's reach) and is visible from x0 and from
 // the light (two shadow rays, just off the edge). Each gets a probability
@@ -73,10 +76,12 @@ struct ConnectionBeam {
 
 class EdgeConnection {
   public:
-    /// Lists the entries for reference point x0 (world, m): two shadow rays
-    /// per edge whose stationary point lies on it, counted in `counters`.
+    /// Lists the entries for reference point x0 (world, m): one shadow ray
+    /// per light, two per edge whose stationary point lies on it, counted
+    /// in `counters`. `skip_seen_lights` false keeps the lights x0 sees
+    /// (for tests of the density, which does not depend on the choice).
     void prepare(const detail::SceneData& scene, const ConnectionBeam& beam, const vec3& x0,
-                 RayCounters& counters);
+                 RayCounters& counters, bool skip_seen_lights = true);
     bool empty() const { return entries_.empty(); }
     std::size_t size() const { return entries_.size(); }
 

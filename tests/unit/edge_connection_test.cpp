@@ -53,7 +53,7 @@ TEST_CASE("edge connections: a box has its 12 edges once, each with two faces",
     }
 }
 
-TEST_CASE("edge connections: a point in the shadow gets the edges it sees lit",
+TEST_CASE("edge connections: a point in the shadow gets the edges it sees lit, a lit one none",
           "[render][diffraction]") {
     const auto scene = building();
     RayCounters rays;
@@ -72,6 +72,14 @@ TEST_CASE("edge connections: a point in the shadow gets the edges it sees lit",
     vec3 w;
     float pdf = 0;
     CHECK_FALSE(behind.sample(scene->data(), vec3(0, 1.5f, 30), 0.5, {0.5, 0.5}, w, pdf));
+    // In the open, seeing the light: no entries (its light beside the
+    // direct light is left to the cell's own directions), though edges
+    // connect it; with the seen light kept, they are listed.
+    EdgeConnection lit, kept;
+    lit.prepare(scene->data(), broad_beam(), vec3(-30, 1.5f, 0), rays);
+    CHECK(lit.empty());
+    kept.prepare(scene->data(), broad_beam(), vec3(-30, 1.5f, 0), rays, false);
+    CHECK_FALSE(kept.empty());
 }
 
 TEST_CASE("edge connections: sample() draws directions with density pdf()",
@@ -89,7 +97,7 @@ TEST_CASE("edge connections: sample() draws directions with density pdf()",
     for (const vec3& x : points) {
         RayCounters rays;
         EdgeConnection c;
-        c.prepare(scene->data(), broad_beam(), x, rays);
+        c.prepare(scene->data(), broad_beam(), x, rays, /*skip_seen_lights=*/false);
         REQUIRE_FALSE(c.empty());
         const auto density = [&](const vec3& w) {
             return static_cast<double>(c.pdf(scene->data(), x, w));
