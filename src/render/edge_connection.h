@@ -15,12 +15,14 @@
 //   dt = r_xe r_ey / ((r_xe + r_ey) k sigma sin^2(beta))
 // along the edge (r_ey -> infinity for a directional light). The proposal
 // draws t from a Cauchy density centred on t* with scale dt / 2 (half the
-// time; else kConnectionWideScale times wider), truncated to the edge, and a distance h from the
-// edge into the face x sees, with h_perp = h sqrt(1 - (m . d*)^2) (the distance across the beam, d*
-// the direction from x to the stationary point) exponential with scale kConnectionDepthSigmas sigma
-// truncated to [0, R_f] (the lobe's edge term falls like exp(-h_perp^2 / 2 sigma^2); beyond R_f
-// there is no lobe). The point q = a + t u + h m on the face's plane gives the direction w = (q -
-// x) / |q - x|; its density per unit solid angle at x is
+// time; else kConnectionWideScale times wider), truncated to the edge, and
+// a distance h from the edge into the face x sees (measured in the face),
+// exponential with scale kConnectionDepthSigmas sigma, truncated to
+// h <= R_f / f with f = max(sqrt(1 - (m . d*)^2), 1/2) (d* the direction
+// from x to the stationary point: h f is about the distance across the
+// beam, and beyond R_f there is no lobe). The point q = a + t u + h m on
+// the face's plane gives the direction w = (q - x) / |q - x|; its density
+// per unit solid angle at x is
 //   pdf_w = pdf_t pdf_h |q - x|^2 / |n . w|.
 // The proposal is this over (light, edge) entries chosen with fixed
 // probabilities, so its density can be evaluated for any direction: the
@@ -30,8 +32,8 @@
 // cell's centre) and each light x0 does not see directly (where it does,
 // the diffracted light beside the direct light is left to the cell's own
 // directions, and connections cost nothing per sample), the (light, edge)
-// pairs whose edge is a silhouette seen
-// from x0 (exactly one of its faces fronts x0), whose stationary point lies
+// pairs whose edge is a silhouette seen from x0 (exactly one of its faces
+// fronts x0), whose stationary point lies
 // on the edge (within the Cauchy's reach) and is visible from x0 and from
 // the light (two shadow rays, just off the edge). Each gets a probability
 // pmf(light) w / sum w with w an estimate of the edge's first-order power
