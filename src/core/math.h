@@ -52,6 +52,12 @@ inline bool is_black(const Spectrum& s) {
 inline bool is_finite(const vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
+/// Adds the channel mean of s to sum when s is finite (the samples a
+/// render drops are not counted either).
+inline void add_finite_mean(double& sum, const Spectrum& s) {
+    if (is_finite(s))
+        sum += channel_mean(s);
+}
 
 /// Power heuristic (beta = 2) weight of a strategy with density pf against
 /// one with density pg; both densities in the same measure.

@@ -4,32 +4,6 @@
 
 namespace fsdiff {
 
-namespace {
-
-// The face of triangle `tri` at its edge from `a` along `u`, or false for a
-// degenerate triangle.
-bool face_at_edge(const Mesh& mesh, std::size_t tri, const glm::dvec3& a, const glm::dvec3& u,
-                  EdgeFace& face) {
-    const glm::dvec3 normal(mesh.area_normal(tri));
-    const double len = glm::length(normal);
-    if (!(len > 0.0) || !std::isfinite(len))
-        return false;
-    face.n = normal / len;
-    // In the face's plane, perpendicular to the edge: towards the face's
-    // third vertex, which is the centroid's side.
-    const glm::uvec3 t = mesh.triangles[tri];
-    const glm::dvec3 centroid = (glm::dvec3(mesh.positions[t.x]) + glm::dvec3(mesh.positions[t.y]) +
-                                 glm::dvec3(mesh.positions[t.z])) /
-                                3.0;
-    glm::dvec3 m = glm::cross(face.n, u);
-    if (glm::dot(m, centroid - a) < 0.0)
-        m = -m;
-    face.m = m;
-    return true;
-}
-
-}  // namespace
-
 std::vector<DiffractingEdge> collect_diffracting_edges(const std::vector<Mesh>& meshes,
                                                        const FootprintQuery& query) {
     std::vector<DiffractingEdge> edges;

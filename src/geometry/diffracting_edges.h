@@ -4,9 +4,9 @@
 // (geometry/footprint_query.h: a boundary, non-manifold or feature edge),
 // once, with the one or two faces that meet there.
 //
-// Frames: `u` is the unit direction of the edge (a -> a + length u); for
-// each face, `n` is its unit front normal and `m` the unit vector in the
-// face's plane, perpendicular to u, pointing from the edge into the face.
+// Frames: `u` is the unit direction of the edge (a -> a + length u); each
+// face is an EdgeFace (geometry/edge_adjacency.h: unit normal n, in-face
+// direction m from the edge into the face).
 // A two-face edge is convex where m[0] . n[1] < 0. A boundary or
 // non-manifold edge has one face per triangle that meets it (each
 // diffracts on its own, as in the footprint's aperture).
@@ -19,10 +19,6 @@
 #include "geometry/mesh.h"
 
 namespace fsdiff {
-
-struct EdgeFace {
-    glm::dvec3 n{0.0}, m{0.0};
-};
 
 struct DiffractingEdge {
     glm::dvec3 a{0.0}, u{1, 0, 0};

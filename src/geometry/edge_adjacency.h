@@ -33,6 +33,18 @@ struct EdgeAdjacency {
         0;  ///< two faces that traverse it in the same direction (flipped winding)
 };
 
+/// A face at one of its edges: its unit front normal n and the unit vector
+/// m in its plane, perpendicular to the edge, pointing from the edge into
+/// the face (towards its third vertex). World coordinates.
+struct EdgeFace {
+    glm::dvec3 n{0.0}, m{0.0};
+};
+
+/// Triangle `tri` of `mesh` at its edge through `a` with unit direction
+/// `u`; false for a degenerate triangle.
+bool face_at_edge(const Mesh& mesh, std::size_t tri, const glm::dvec3& a, const glm::dvec3& u,
+                  EdgeFace& face);
+
 /// Faces meeting at an edge count as coplanar when their normals differ by
 /// less than `feature_angle` (radians).
 EdgeAdjacency build_edge_adjacency(const Mesh& mesh, float feature_angle = 1e-3f);

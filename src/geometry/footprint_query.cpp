@@ -72,20 +72,8 @@ bool FootprintQuery::edge_rests(const Mesh& mesh, std::size_t t, int i, int othe
     const glm::dvec3 b = vertex(mesh, static_cast<unsigned>(t), (i + 1) % 3);
     const glm::dvec3 u = glm::normalize(b - a);
     const auto rests = [&](std::size_t face) {
-        const glm::dvec3 area(to_double(mesh.area_normal(face)));
-        const double len = glm::length(area);
-        if (!(len > 0.0))
-            return false;
-        const glm::dvec3 n = area / len;
-        const glm::uvec3 tri = mesh.triangles[face];
-        const glm::dvec3 centroid =
-            (to_double(mesh.positions[tri.x]) + to_double(mesh.positions[tri.y]) +
-             to_double(mesh.positions[tri.z])) /
-            3.0;
-        glm::dvec3 m = glm::cross(n, u);
-        if (glm::dot(m, centroid - a) < 0.0)
-            m = -m;
-        return face_rests_beyond_edge(scene_, a, b, n, m);
+        EdgeFace f;
+        return face_at_edge(mesh, face, a, u, f) && face_rests_beyond_edge(scene_, a, b, f.n, f.m);
     };
     return rests(t) || (other >= 0 && rests(static_cast<std::size_t>(other)));
 }

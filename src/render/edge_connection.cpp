@@ -207,40 +207,52 @@ void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBea
         cdf_.back() = 1.0;
 }
 
-bool EdgeConnection::sample(const detail::SceneData& scene, const vec3& x, double u_entry,
-                            glm::dvec2 u, vec3& w, float& pdf) const {
+struct EdgeConnection::Placed {
+    bool valid = false;
+    Placement p;
+};
+
+EdgeConnection::EdgeConnection() = default;
+EdgeConnection::~EdgeConnection() = default;
+
+void EdgeConnection::set_point(const detail::SceneData& scene, const vec3& x) {
+    point_ = dvec3(x);
+    placed_.resize(entries_.size());
+    for (std::size_t i = 0; i < entries_.size(); ++i) {
+        const Entry& e = entries_[i];
+        placed_[i].valid = place(scene.diffracting_edges[e.edge], e.face,
+                                 scene.lights[e.light]->anchor(), point_, beam_, placed_[i].p);
+    }
+}
+
+bool EdgeConnection::sample(double u_entry, glm::dvec2 u, vec3& w, float& pdf) const {
     if (entries_.empty())
         return false;
-    const Entry& entry = entries_[find_cdf_bin(cdf_.data(), entries_.size(), u_entry)];
-    const dvec3 xd(x);
-    Placement p;
-    if (!place(scene.diffracting_edges[entry.edge], entry.face, scene.lights[entry.light]->anchor(),
-               xd, beam_, p))
+    const Placed& placed = placed_[find_cdf_bin(cdf_.data(), entries_.size(), u_entry)];
+    if (!placed.valid)
         return false;
+    const Placement& p = placed.p;
     const int c = u.x < 0.5 ? 0 : 1;  // the narrow or the wide Cauchy, 1/2 each
     const double uc = c == 0 ? 2.0 * u.x : 2.0 * u.x - 1.0;
     const double t = std::clamp(
         p.t_star + p.gamma[c] * std::tan(kPiD * (p.cdf_lo[c] + uc * p.cdf_mass[c] - 0.5)), 0.0,
         p.length);
     const double h = -p.h_scale * std::log1p(-u.y * p.h_mass);
-    const dvec3 to = p.a + t * p.u + h * p.m - xd;
+    const dvec3 to = p.a + t * p.u + h * p.m - point_;
     const double len = glm::length(to);
     if (!(len > 0.0))
         return false;
     w = vec3(to / len);
-    pdf = this->pdf(scene, x, w);
+    pdf = this->pdf(w);
     return pdf > 0.0f;
 }
 
-float EdgeConnection::pdf(const detail::SceneData& scene, const vec3& x, const vec3& w) const {
-    const dvec3 xd(x), wd = glm::normalize(dvec3(w));
+float EdgeConnection::pdf(const vec3& w) const {
+    const dvec3 wd = glm::normalize(dvec3(w));
     double sum = 0;
-    for (const Entry& entry : entries_) {
-        Placement p;
-        if (place(scene.diffracting_edges[entry.edge], entry.face,
-                  scene.lights[entry.light]->anchor(), xd, beam_, p))
-            sum += entry.probability * direction_density(p, xd, wd);
-    }
+    for (std::size_t i = 0; i < entries_.size(); ++i)
+        if (placed_[i].valid)
+            sum += entries_[i].probability * direction_density(placed_[i].p, point_, wd);
     return static_cast<float>(sum);
 }
 

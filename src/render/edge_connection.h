@@ -78,6 +78,11 @@ struct ConnectionBeam {
 
 class EdgeConnection {
   public:
+    EdgeConnection();
+    ~EdgeConnection();
+    EdgeConnection(const EdgeConnection&) = delete;
+    EdgeConnection& operator=(const EdgeConnection&) = delete;
+
     /// Lists the entries for reference point x0 (world, m): one shadow ray
     /// per light, two per edge whose stationary point lies on it, counted
     /// in `counters`. `skip_seen_lights` false keeps the lights x0 sees
@@ -87,12 +92,16 @@ class EdgeConnection {
     bool empty() const { return entries_.empty(); }
     std::size_t size() const { return entries_.size(); }
 
-    /// A direction at x (world, m) from three uniform numbers; false if the
-    /// chosen entry has no placement at x. `pdf` is pdf(x, w).
-    bool sample(const detail::SceneData& scene, const vec3& x, double u_entry, glm::dvec2 u,
-                vec3& w, float& pdf) const;
-    /// The proposal's density per unit solid angle of direction w (unit) at x.
-    float pdf(const detail::SceneData& scene, const vec3& x, const vec3& w) const;
+    /// Places every entry at a sample's point x (world, m): its Keller
+    /// point and Cauchy there, for the sample() and pdf() calls at x that
+    /// follow (a cell's sample asks the density twice).
+    void set_point(const detail::SceneData& scene, const vec3& x);
+    /// A direction at the point from three uniform numbers; false if the
+    /// chosen entry has no placement there. `pdf` is pdf(w).
+    bool sample(double u_entry, glm::dvec2 u, vec3& w, float& pdf) const;
+    /// The proposal's density per unit solid angle of direction w (unit) at
+    /// the point.
+    float pdf(const vec3& w) const;
 
   private:
     struct Entry {
@@ -100,9 +109,12 @@ class EdgeConnection {
         std::uint8_t face = 0;
         double probability = 0;
     };
+    struct Placed;  // an entry's placement at the point (edge_connection.cpp)
     std::vector<Entry> entries_;
     std::vector<double> cdf_;
     ConnectionBeam beam_;
+    std::vector<Placed> placed_;  // by entry, at point_
+    glm::dvec3 point_{0.0};
 };
 
 }  // namespace fsdiff

@@ -40,9 +40,8 @@ struct ConnectionCache {
     EdgeConnection connection;
 };
 
-const EdgeConnection* connections_for(const detail::SceneData& scene,
-                                      const IntegratorSettings& settings,
-                                      const IrradiancePlane& plane, vec2 r, RayCounters& counters) {
+EdgeConnection* connections_for(const detail::SceneData& scene, const IntegratorSettings& settings,
+                                const IrradiancePlane& plane, vec2 r, RayCounters& counters) {
     if (!settings.diffraction || settings.connections == Connections::Off ||
         scene.diffracting_edges.empty() || scene.light_sampler.empty())
         return nullptr;
@@ -59,11 +58,6 @@ const EdgeConnection* connections_for(const detail::SceneData& scene,
     return &cache.connection;
 }
 
-void add_finite(double& sum, const Spectrum& s) {
-    if (is_finite(s))
-        sum += channel_mean(s);
-}
-
 }  // namespace
 
 Spectrum IrradiancePlane::sample(const detail::SceneData& scene, const IntegratorSettings& settings,
@@ -72,7 +66,9 @@ Spectrum IrradiancePlane::sample(const detail::SceneData& scene, const Integrato
     const vec3 x = point(r);
     const vec3 n(normal_);
     const bool hemisphere = hemisphere_;
-    const EdgeConnection* connection = connections_for(scene, settings, *this, r, counters);
+    EdgeConnection* connection = connections_for(scene, settings, *this, r, counters);
+    if (connection && !connection->empty())
+        connection->set_point(scene, x);
     const bool only_connections = connection && settings.connections == Connections::Only;
     // The sensor's own directional density and "response" (the integrand's
     // weight: cos(theta) on the front hemisphere, or 1 on the sphere).
@@ -97,7 +93,7 @@ Spectrum IrradiancePlane::sample(const detail::SceneData& scene, const Integrato
         e_light = sample_direct_light(
             scene, settings.strategy, x, [&](const vec3&) { return x; }, respond, rng, counters);
     }
-    add_finite(counters.carried_cell_light, e_light);
+    add_finite_mean(counters.carried_cell_light, e_light);
 
     // The cell's own direction; with connections, its paths of two or more
     // segments share the power heuristic with theirs.
@@ -118,10 +114,10 @@ Spectrum IrradiancePlane::sample(const detail::SceneData& scene, const Integrato
     Spectrum e_paths(0.0f);
     if (start.pdf > 0.0f && !only_connections) {
         if (connection && !connection->empty())
-            start.continuation_weight = power_heuristic(start.pdf, connection->pdf(scene, x, w));
+            start.continuation_weight = power_heuristic(start.pdf, connection->pdf(w));
         e_paths = weight * trace_path(scene, settings, x, w, rng, counters, dc, start);
     }
-    add_finite(counters.carried_paths, e_paths);
+    add_finite_mean(counters.carried_paths, e_paths);
 
     Spectrum e_connection(0.0f);
     if (connection && !connection->empty()) {
@@ -129,7 +125,7 @@ Spectrum IrradiancePlane::sample(const detail::SceneData& scene, const Integrato
         const glm::dvec2 uc(rng.uniform_double(), rng.uniform_double());
         vec3 wc;
         float pdf_c = 0.0f;
-        const float c = connection->sample(scene, x, u_entry, uc, wc, pdf_c) ? response(wc) : 0.0f;
+        const float c = connection->sample(u_entry, uc, wc, pdf_c) ? response(wc) : 0.0f;
         if (c > 0.0f) {
             PathStart cs;
             cs.specular = false;
@@ -138,7 +134,7 @@ Spectrum IrradiancePlane::sample(const detail::SceneData& scene, const Integrato
             e_connection = (c / pdf_c) * trace_path(scene, settings, x, wc, rng, counters, dc, cs);
         }
     }
-    add_finite(counters.carried_connections, e_connection);
+    add_finite_mean(counters.carried_connections, e_connection);
     return e_light + e_paths + e_connection;
 }
 

@@ -20,7 +20,7 @@ class CameraSensor final : public Sensor {
                       DiffractionCounters* dc) const override {
         const CameraRay ray = camera_.generate(raster);
         const Spectrum l = trace_path(scene, settings, ray.o, ray.d, rng, counters, dc);
-        counters.carried_paths += channel_mean(l);
+        add_finite_mean(counters.carried_paths, l);
         return l;
     }
 

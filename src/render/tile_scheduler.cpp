@@ -54,10 +54,8 @@ struct TileGrid {
                                       static_cast<float>(y) + rng.uniform());
                     const Spectrum l = estimate(raster, rng, counters);
                     if (is_finite(l)) {
-                        const dvec3 v(l);
-                        sum += v;
-                        counters.sample_max =
-                            std::max(counters.sample_max, (v.x + v.y + v.z) / 3.0);
+                        sum += dvec3(l);
+                        counters.sample_max = std::max(counters.sample_max, channel_mean(l));
                     } else
                         ++counters.invalid;
                 }

@@ -71,7 +71,8 @@ TEST_CASE("edge connections: a point in the shadow gets the edges it sees lit, a
     CHECK(behind.empty());
     vec3 w;
     float pdf = 0;
-    CHECK_FALSE(behind.sample(scene->data(), vec3(0, 1.5f, 30), 0.5, {0.5, 0.5}, w, pdf));
+    behind.set_point(scene->data(), vec3(0, 1.5f, 30));
+    CHECK_FALSE(behind.sample(0.5, {0.5, 0.5}, w, pdf));
     // In the open, seeing the light: no entries (its light beside the
     // direct light is left to the cell's own directions), though edges
     // connect it; with the seen light kept, they are listed.
@@ -99,9 +100,8 @@ TEST_CASE("edge connections: sample() draws directions with density pdf()",
         EdgeConnection c;
         c.prepare(scene->data(), broad_beam(), x, rays, /*skip_seen_lights=*/false);
         REQUIRE_FALSE(c.empty());
-        const auto density = [&](const vec3& w) {
-            return static_cast<double>(c.pdf(scene->data(), x, w));
-        };
+        c.set_point(scene->data(), x);
+        const auto density = [&](const vec3& w) { return static_cast<double>(c.pdf(w)); };
         const double integral = integrate_sphere(density, 128, 256);
         INFO("point " << x.x << ", " << x.y << ", " << x.z << ": " << c.size()
                       << " entries, integral of pdf " << integral);
@@ -121,7 +121,7 @@ TEST_CASE("edge connections: sample() draws directions with density pdf()",
                 float pdf = 0;
                 const double u0 = rng.uniform_double();
                 const glm::dvec2 u(rng.uniform_double(), rng.uniform_double());
-                const bool ok = c.sample(scene->data(), x, u0, u, w, pdf);
+                const bool ok = c.sample(u0, u, w, pdf);
                 if (ok) {
                     CHECK(std::abs(static_cast<double>(pdf) / density(w) - 1.0) < 1e-5);
                 }
