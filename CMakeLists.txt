@@ -80,6 +80,7 @@ fsdiff_add_layer(render src/render
             src/render/film.cpp
             src/render/tile_scheduler.cpp
             src/render/light_tracer.cpp
+            src/render/camera_light_paths.cpp
             src/render/renderer.cpp
     PUBLIC_LINKS fsdiff_layer_diffraction fsdiff_layer_shaders fsdiff_layer_geometry
     PRIVATE_LINKS TBB::tbb Threads::Threads)
@@ -220,6 +221,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/render/strategies_test.cpp
       tests/render/diffraction_render_test.cpp
       tests/render/light_tracing_test.cpp
+      tests/render/camera_light_paths_test.cpp
       tests/render/slit_test.cpp
       tests/render/edge_connection_render_test.cpp
   )

@@ -33,6 +33,25 @@ enum class Connections {
     Only,  ///< connections only (paths they cannot make are missed)
 };
 
+/// Light paths for a camera (docs/ALGORITHM.md section 6b): rays traced
+/// from the lights, connected to the camera at each of their vertices and
+/// added to the pixel they land in (the t = 1 strategy of bidirectional
+/// path tracing, "light tracing"), beside the camera's own paths. Each
+/// light path is counted by exactly one of the two: the weights are 0 or 1
+/// by the kind of path (docs/DIFFRACTION.md, "Light paths for cameras").
+/// Needs a black background (the background is not traced from).
+enum class LightPaths {
+    Off,  ///< camera paths only
+    /// Light paths for the paths through a lobe that reach the camera from
+    /// a non-delta surface (light bent into shadows, halos); camera paths
+    /// for the rest
+    Diffracted,
+    /// Light paths for every path that reaches the camera from a lobe or a
+    /// non-delta surface; camera rays see emission directly, and what
+    /// delta surfaces show (for comparisons)
+    All,
+};
+
 /// Limits of the settings (shared by the library, the CLI and the scene schema).
 constexpr int kMaxSpp = 1 << 24;
 constexpr int kMaxResolution = 1 << 15;
@@ -49,6 +68,9 @@ struct RenderSettings {
     Strategy strategy = Strategy::Mis;
     /// Edge connections at irradiance-plane cells (with diffraction only).
     Connections connections = Connections::Off;
+    /// Light paths for a camera (not for an irradiance plane: its own
+    /// `light_tracing` key chooses).
+    LightPaths light_paths = LightPaths::Off;
     /// Replaces the scene's diffraction parameters field by field.
     DiffractionParameters diffraction;
     /// Render as if no material had diffraction enabled.
@@ -92,8 +114,11 @@ struct RenderStats {
     /// contributions (each as the mean of its channels, the sensor's unit)
     /// from an irradiance-plane cell's light sampling, from the paths traced
     /// from the sensor in its own directions (a camera's are all here), and
-    /// from edge connections. 0 for a light-traced plane.
-    double carried_cell_light = 0, carried_paths = 0, carried_connections = 0;
+    /// from edge connections, and from a camera's light paths (the sum of
+    /// their part of each pixel, times spp: on the scale of the others).
+    /// 0 for a light-traced plane.
+    double carried_cell_light = 0, carried_paths = 0, carried_connections = 0,
+           carried_light_paths = 0;
     int threads = 0;
     int width = 0, height = 0, spp = 0, max_depth = 0;
     bool diffraction = false;  ///< the render simulated diffraction

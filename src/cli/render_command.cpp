@@ -60,6 +60,14 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
                     "mis, or only (for comparisons)")
         ->transform(CLI::CheckedTransformer(connections, CLI::ignore_case))
         ->option_text("mis|off|only");
+    const std::map<std::string, LightPaths> light_paths{
+        {"all", LightPaths::All}, {"diffracted", LightPaths::Diffracted}, {"off", LightPaths::Off}};
+    cmd->add_option("--light-paths", o.settings.light_paths,
+                    "A camera's light paths, traced from the lights and connected to the camera: "
+                    "off (default), diffracted (the paths through a diffraction; light bent into "
+                    "shadows and halos), or all (for comparisons)")
+        ->transform(CLI::CheckedTransformer(light_paths, CLI::ignore_case))
+        ->option_text("all|diffracted|off");
     cmd->add_option("--exposure", o.exposure, "Preview exposure in stops (default 0)");
     cmd->add_option("--stats", o.stats, "Write timings and ray counts as JSON");
     cmd->add_flag("--progress", o.progress,

@@ -43,11 +43,13 @@ std::string render_stats_json(const RenderStats& s, const std::string& scene_nam
     if (s.sample_mean > 0.0)
         j["sample_max_over_mean"] = s.sample_max / s.sample_mean;
     // The share of the image each strategy carried (fsdiff/render.h).
-    const double carried = s.carried_cell_light + s.carried_paths + s.carried_connections;
+    const double carried =
+        s.carried_cell_light + s.carried_paths + s.carried_connections + s.carried_light_paths;
     if (carried > 0.0)
         j["carried"] = {{"cell_light", s.carried_cell_light / carried},
                         {"paths", s.carried_paths / carried},
-                        {"connections", s.carried_connections / carried}};
+                        {"connections", s.carried_connections / carried},
+                        {"light_paths", s.carried_light_paths / carried}};
     const double t = s.render_seconds > 0 ? s.render_seconds : 1e-9;
     j["samples_per_second"] = static_cast<double>(s.samples) / t;
     j["rays_per_second"] = static_cast<double>(s.rays()) / t;

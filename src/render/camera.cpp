@@ -1,5 +1,7 @@
 #include "render/camera.h"
 
+#include <cmath>
+
 namespace fsdiff {
 
 float CameraDesc::natural_aspect() const {
@@ -35,6 +37,38 @@ CameraRay Camera::generate(vec2 raster) const {
         ray.d = glm::normalize(d);
     }
     return ray;
+}
+
+bool Camera::connect(const vec3& x, CameraConnection& out) const {
+    const vec3 v = x - origin_;
+    const float axial = glm::dot(v, forward_);  // m along the view axis
+    if (!(axial > desc_.znear))
+        return false;
+    const float along_x = glm::dot(v, right_), along_y = glm::dot(v, up_);
+    float sx = 0.0f, sy = 0.0f;
+    if (desc_.orthographic) {
+        sx = along_x / half_w_;
+        sy = along_y / half_h_;
+        out.w = -forward_;
+        out.target = x - forward_ * (axial - desc_.znear);
+        out.importance =
+            static_cast<float>(width_) * static_cast<float>(height_) / (4.0f * half_w_ * half_h_);
+    } else {
+        sx = along_x / (axial * tan_half_x_);
+        sy = along_y / (axial * tan_half_y_);
+        const float r2 = glm::dot(v, v);
+        const float cos_c = axial / std::sqrt(r2);
+        out.w = -v / std::sqrt(r2);
+        out.target = origin_ + v * (desc_.znear / axial);
+        const float pixel_area = 4.0f * tan_half_x_ * tan_half_y_ /
+                                 (static_cast<float>(width_) * static_cast<float>(height_));
+        out.importance = 1.0f / (pixel_area * cos_c * cos_c * cos_c * r2);
+    }
+    out.raster = vec2(0.5f * (sx + 1.0f) * static_cast<float>(width_),
+                      0.5f * (1.0f - sy) * static_cast<float>(height_));
+    return out.raster.x >= 0.0f && out.raster.x < static_cast<float>(width_) &&
+           out.raster.y >= 0.0f && out.raster.y < static_cast<float>(height_) &&
+           std::isfinite(out.importance);
 }
 
 }  // namespace fsdiff

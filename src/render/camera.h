@@ -31,12 +31,32 @@ struct CameraRay {
     vec3 o, d;  // d unit
 };
 
+/// How a point of the scene is seen by the camera (Camera::connect): the
+/// light-path strategy's connection of a vertex to the lens (pbrt's
+/// Camera::SampleWi for a pinhole).
+struct CameraConnection {
+    vec2 raster{0.0f};  ///< where the point lands on the image
+    vec3 w{0.0f};       ///< unit direction from the point towards the camera
+    vec3 target{0.0f};  ///< the start of the camera ray through the point (world, m)
+    /// The pixel's importance times the geometry of the connection:
+    /// W cos(theta_c) / r^2 = 1 / (A_pix cos^3(theta_c) r^2) for a
+    /// perspective camera (A_pix the pixel's area on the image plane at
+    /// unit distance, theta_c the angle to the view axis, r the distance,
+    /// m), 1 / A_pix for an orthographic one (A_pix in m^2). A vertex
+    /// scattering power P (W) with "BSDF times cosine towards the camera"
+    /// f (sr^-1) adds P f importance to the pixel's radiance.
+    float importance = 0.0f;
+};
+
 class Camera {
   public:
     /// The image aspect is width/height: perspective cameras keep yfov and
     /// widen or narrow horizontally; orthographic cameras keep ymag.
     Camera(const CameraDesc& desc, int width, int height);
     CameraRay generate(vec2 raster) const;
+    /// The connection of world point `x` to the camera; false when x lies
+    /// outside the image or nearer than znear along the view axis.
+    bool connect(const vec3& x, CameraConnection& out) const;
 
   private:
     CameraDesc desc_;

@@ -74,11 +74,13 @@ double lobe_choice_probability(double diffracted_ratio, double reflectance_hint)
 /// Returns the probability P with which the lobe was taken (then `lobe`
 /// holds it), or 0 when the shader continues; in that case, if a lobe
 /// existed, `beta` has been scaled by (1 - D) / (1 - P). Uses one random
-/// number, and only when a lobe exists.
+/// number, and only when a lobe exists. `surface_only` (P = 0: the lobe's
+/// paths are another strategy's, render/camera_light_paths.h) scales beta
+/// by 1 - D and uses no random number.
 double choose_lobe(const FootprintQuery& query, const DiffractionConfig& config,
                    const detail::Material& material, const vec3& p, const vec3& ng, const vec3& o,
-                   const vec3& d, int diffractions, diffraction::Lobe& lobe, Spectrum& beta,
-                   Rng& rng, DiffractionCounters& counters);
+                   const vec3& d, int diffractions, bool surface_only, diffraction::Lobe& lobe,
+                   Spectrum& beta, Rng& rng, DiffractionCounters& counters);
 
 /// A lobe sample from `exit` (a point from lobe.sample_exit_point): the new
 /// direction, the factor for the throughput (weight / P, `scale` = 1 / P)

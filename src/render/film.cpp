@@ -36,4 +36,9 @@ void Film::set_all(const std::vector<double>& values) {
         image_.pixels[c] = static_cast<float>(values[c]);
 }
 
+void Film::add_all(const std::vector<double>& values) {
+    for (std::size_t c = 0; c < values.size() && c < image_.pixels.size(); ++c)
+        image_.pixels[c] = static_cast<float>(static_cast<double>(image_.pixels[c]) + values[c]);
+}
+
 }  // namespace fsdiff

@@ -25,6 +25,9 @@ class Film {
     void set(int x, int y, const dvec3& mean);
     /// Every pixel of a one-channel film at once, row-major (light tracing).
     void set_all(const std::vector<double>& values);
+    /// Adds `values` (row-major, every channel of a pixel in turn) to the
+    /// pixels: a camera's light paths on top of its own paths' means.
+    void add_all(const std::vector<double>& values);
 
     /// The mean over pixels and channels (0 for an empty film).
     double mean() const;

@@ -52,10 +52,14 @@ class PathLighting final : public VertexLighting {
                                                      respond, rng_, counters_);
     }
 
+    /// Off at a vertex whose light paths are another strategy's.
+    void set_enabled(bool on) { on_ = on; }
+
   private:
     bool enabled() const {
-        return settings_.strategy != Strategy::BsdfOnly && !scene_.light_sampler.empty();
+        return on_ && settings_.strategy != Strategy::BsdfOnly && !scene_.light_sampler.empty();
     }
+    bool on_ = true;
 
     const detail::SceneData& scene_;
     const IntegratorSettings& settings_;
@@ -110,9 +114,27 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
             path.beta *= start.continuation_weight;
         if (depth >= settings.max_depth)
             break;
+        // Beside a camera's light paths (render/camera_light_paths.h) a
+        // non-delta shader choice at the first vertex hands the rest to
+        // them: its later lobes (Diffracted) or all of it, its light
+        // sampling included (All, where the first vertex takes no lobe
+        // either).
+        const bool all = settings.light_paths == LightPaths::All;
+        const bool first_beside_light_paths = depth == 0 && settings.light_paths != LightPaths::Off;
+        if (first_beside_light_paths && all) {
+            path.surface_only = true;
+            lighting.set_enabled(false);
+        }
         if (!scatter(scene, settings, Transport::Radiance, it, path, rng, diffraction_counters,
                      &lighting))
             break;
+        if (first_beside_light_paths) {
+            lighting.set_enabled(true);
+            const bool handed_over = !path.specular && path.diffractions == 0;
+            if (handed_over && all)
+                break;
+            path.surface_only = handed_over;
+        }
         ++counters.bounce;
         if (!survive_russian_roulette(settings, depth, 1.0f, path, rng))
             break;

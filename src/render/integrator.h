@@ -35,6 +35,10 @@ struct IntegratorSettings {
     const DiffractionConfig* diffraction = nullptr;
     /// Edge connections at irradiance-plane cells, with diffraction.
     Connections connections = Connections::Off;
+    /// A camera's paths beside its light paths (render/camera_light_paths.h):
+    /// they leave the paths the light paths count to them (Off for every
+    /// other sensor and for the light paths themselves).
+    LightPaths light_paths = LightPaths::Off;
     /// Unique to each render (for caches that live beyond one sample).
     std::uint64_t render_id = 0;
 };

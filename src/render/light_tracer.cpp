@@ -5,21 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "render/diffraction_vertex.h"
 #include "render/interaction.h"
-#include "render/scatter.h"
 
 namespace fsdiff {
 
 namespace {
-
-// The sphere directional lights shoot at: it must hold the geometry and
-// the plane (a plane outside the geometry is still lit directly).
-struct LightTracingBounds {
-    vec3 center{0.0f};
-    float radius = 1.0f;  // m
-};
 
 LightTracingBounds bounds_of(const detail::SceneData& scene, const IrradiancePlane& plane) {
     vec3 lo = scene.bounds_min, hi = scene.bounds_max;
@@ -31,12 +24,34 @@ LightTracingBounds bounds_of(const detail::SceneData& scene, const IrradiancePla
     return {0.5f * (lo + hi), std::max(0.5f * glm::length(hi - lo), 1e-3f)};
 }
 
-// Traces one light ray and adds its crossings to `cells` (not yet divided
-// by the number of rays).
+// Adds each crossing of the plane to its cell (not yet divided by the
+// number of rays).
+class PlaneCrossings final : public LightRayObserver {
+  public:
+    PlaneCrossings(const IrradiancePlane& plane, std::vector<double>& cells)
+        : plane_(plane), cells_(cells) {}
+    void segment(const PathState& ray, float t_hit) override {
+        std::size_t cell = 0;
+        double factor = 0;
+        if (!plane_.crossing(ray.o, ray.d, t_hit, cell, factor))
+            return;
+        const double value =
+            factor * static_cast<double>(ray.beta.x + ray.beta.y + ray.beta.z) / 3.0;
+        if (std::isfinite(value))
+            cells_[cell] += value;
+    }
+    VertexLighting* lighting() override { return nullptr; }
+
+  private:
+    const IrradiancePlane& plane_;
+    std::vector<double>& cells_;
+};
+
+}  // namespace
+
 void trace_light_ray(const detail::SceneData& scene, const IntegratorSettings& settings,
-                     const IrradiancePlane& plane, const LightTracingBounds& bounds, Rng& rng,
-                     RayCounters& counters, DiffractionCounters* diffraction_counters,
-                     std::vector<double>& cells) {
+                     const LightTracingBounds& bounds, Rng& rng, RayCounters& counters,
+                     DiffractionCounters* diffraction_counters, LightRayObserver& observer) {
     if (scene.light_sampler.empty())
         return;
     const std::size_t index = scene.light_sampler.sample(rng.uniform());
@@ -56,19 +71,12 @@ void trace_light_ray(const detail::SceneData& scene, const IntegratorSettings& s
     ++counters.camera;
     for (int depth = 0;; ++depth) {
         const RayHit hit = scene.bvh.intersect(ray.o, ray.d);
-        std::size_t cell = 0;
-        double factor = 0;
-        if (plane.crossing(ray.o, ray.d, hit.t, cell, factor)) {
-            const double value =
-                factor * static_cast<double>(ray.beta.x + ray.beta.y + ray.beta.z) / 3.0;
-            if (std::isfinite(value))
-                cells[cell] += value;
-        }
+        observer.segment(ray, hit.valid() ? hit.t : std::numeric_limits<float>::infinity());
         if (!hit.valid() || depth >= settings.max_depth)
             break;
         const Interaction it = make_interaction(scene, hit);
         if (!scatter(scene, settings, Transport::Importance, it, ray, rng, diffraction_counters,
-                     nullptr))
+                     observer.lighting()))
             break;
         ++counters.bounce;
         if (!survive_russian_roulette(settings, depth, start_power, ray, rng))
@@ -76,20 +84,14 @@ void trace_light_ray(const detail::SceneData& scene, const IntegratorSettings& s
     }
 }
 
-}  // namespace
-
-std::vector<double> trace_light_rays(const detail::SceneData& scene,
-                                     const IntegratorSettings& settings,
-                                     const IrradiancePlane& plane, std::uint64_t seed,
-                                     std::uint64_t rays, RenderProgress& progress) {
+std::vector<double> reduce_light_rays(std::uint64_t seed, std::uint64_t stream, std::uint64_t rays,
+                                      std::size_t size, RenderProgress& progress,
+                                      const LightRayTrace& trace) {
     // Small enough that a stop is seen within ~1 s at ~1 ms per lobe.
     constexpr std::uint64_t kChunk = 1024;
     const std::uint64_t chunks = (rays + kChunk - 1) / kChunk;
-    const std::size_t cell_count =
-        static_cast<std::size_t>(plane.columns()) * static_cast<std::size_t>(plane.rows());
-    const LightTracingBounds bounds = bounds_of(scene, plane);
     std::vector<double> sums = tbb::parallel_deterministic_reduce(
-        tbb::blocked_range<std::uint64_t>(0, chunks, 1), std::vector<double>(cell_count, 0.0),
+        tbb::blocked_range<std::uint64_t>(0, chunks, 1), std::vector<double>(size, 0.0),
         [&](const tbb::blocked_range<std::uint64_t>& range, std::vector<double> acc) {
             for (std::uint64_t chunk = range.begin(); chunk != range.end(); ++chunk) {
                 if (progress.stop_requested())
@@ -97,9 +99,8 @@ std::vector<double> trace_light_rays(const detail::SceneData& scene,
                 WorkCounters counters;
                 const std::uint64_t end = std::min(rays, (chunk + 1) * kChunk);
                 for (std::uint64_t i = chunk * kChunk; i < end; ++i) {
-                    Rng rng = Rng::for_sample(seed, i, 0);
-                    trace_light_ray(scene, settings, plane, bounds, rng, counters.rays,
-                                    &counters.diffraction, acc);
+                    Rng rng = Rng::for_sample(seed, i, stream);
+                    trace(rng, counters, acc);
                 }
                 counters.samples = end - chunk * kChunk;
                 progress.finished(counters);
@@ -114,6 +115,21 @@ std::vector<double> trace_light_rays(const detail::SceneData& scene,
     for (double& v : sums)
         v /= static_cast<double>(rays);
     return sums;
+}
+
+std::vector<double> trace_light_rays(const detail::SceneData& scene,
+                                     const IntegratorSettings& settings,
+                                     const IrradiancePlane& plane, std::uint64_t seed,
+                                     std::uint64_t rays, RenderProgress& progress) {
+    const std::size_t cell_count =
+        static_cast<std::size_t>(plane.columns()) * static_cast<std::size_t>(plane.rows());
+    const LightTracingBounds bounds = bounds_of(scene, plane);
+    return reduce_light_rays(seed, 0, rays, cell_count, progress,
+                             [&](Rng& rng, WorkCounters& counters, std::vector<double>& cells) {
+                                 PlaneCrossings crossings(plane, cells);
+                                 trace_light_ray(scene, settings, bounds, rng, counters.rays,
+                                                 &counters.diffraction, crossings);
+                             });
 }
 
 }  // namespace fsdiff

@@ -1,4 +1,5 @@
-// Light tracing onto an irradiance plane (IrradiancePlaneDesc::light_tracing):
+// Light tracing: rays from the lights, recorded by a sensor. Onto an
+// irradiance plane (IrradiancePlaneDesc::light_tracing):
 // rays leave the lights, scatter through the scene (shaders and
 // diffraction lobes, with the same choices as the path tracer, the lobe
 // built with the ray's own direction of travel d), and every crossing of
@@ -28,27 +29,69 @@
 // with grazing crossings). Rays scatter by the same step as camera
 // paths (render/scatter.h) in importance transport: a refraction carries
 // power, not radiance, so its weight has no 1 / eta^2.
+//
+// The camera's light paths (render/camera_light_paths.h) use the same ray
+// loop and the same chunked reduction, with a connection to the camera at
+// each vertex instead of plane crossings.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/rng.h"
 #include "render/integrator.h"
 #include "render/irradiance_plane.h"
 #include "render/render_progress.h"
+#include "render/scatter.h"
 #include "render/scene_data.h"
 
 namespace fsdiff {
 
+/// The sphere directional lights shoot at: it must hold everything the
+/// sensor can record (world, m).
+struct LightTracingBounds {
+    vec3 center{0.0f};
+    float radius = 1.0f;
+};
+
+/// What a sensor records of a light ray.
+class LightRayObserver {
+  public:
+    /// Each segment: the ray (ray.o, ray.d) with throughput ray.beta (W)
+    /// up to its hit at distance t_hit (m; infinite when it hits nothing).
+    virtual void segment(const PathState& ray, float t_hit) = 0;
+    /// The connections made at the ray's vertices (null: none).
+    virtual VertexLighting* lighting() = 0;
+
+  protected:
+    ~LightRayObserver() = default;
+};
+
+/// Traces one light ray from a light chosen by power (each type's emission
+/// sampling towards `bounds`), scattering it like a path in importance
+/// transport, and reports it to `observer`.
+void trace_light_ray(const detail::SceneData& scene, const IntegratorSettings& settings,
+                     const LightTracingBounds& bounds, Rng& rng, RayCounters& counters,
+                     DiffractionCounters* diffraction_counters, LightRayObserver& observer);
+
+/// Runs `trace(rng, counters, sums)` for light rays 0 .. rays - 1, ray i with
+/// the stream Rng::for_sample(seed, i, stream), and returns the element-wise
+/// sums of `size` numbers divided by `rays`. Rays go in chunks of a fixed
+/// size, summed by a reduction whose tree depends only on the number of
+/// chunks: the result is bit-identical for any thread count. Call inside
+/// the task arena that bounds the threads. progress.stop_requested() is
+/// polled before every chunk (true: return early, the result incomplete);
+/// each finished chunk is reported to progress.finished() (its samples are
+/// light rays).
+using LightRayTrace = std::function<void(Rng&, WorkCounters&, std::vector<double>&)>;
+std::vector<double> reduce_light_rays(std::uint64_t seed, std::uint64_t stream, std::uint64_t rays,
+                                      std::size_t size, RenderProgress& progress,
+                                      const LightRayTrace& trace);
+
 /// Traces `rays` light rays onto `plane` and returns each cell's estimate
-/// (row-major, columns x rows, W m^-2). Rays go in chunks of a fixed size,
-/// each ray with its own random stream (seed, ray index), summed by a
-/// reduction whose tree depends only on the number of chunks: the result
-/// is bit-identical for any thread count. Call inside the task arena that
-/// bounds the threads. progress.stop_requested() is polled before every
-/// chunk (true: return early, the result incomplete); each finished chunk
-/// is reported to progress.finished() (its samples are light rays).
+/// (row-major, columns x rows, W m^-2), by reduce_light_rays (stream 0).
 std::vector<double> trace_light_rays(const detail::SceneData& scene,
                                      const IntegratorSettings& settings,
                                      const IrradiancePlane& plane, std::uint64_t seed,

@@ -15,6 +15,7 @@
 #include "fsdiff/error.h"
 #include "fsdiff/render.h"
 #include "fsdiff/version.h"
+#include "render/camera_light_paths.h"
 #include "render/diffraction_vertex.h"
 #include "render/film.h"
 #include "render/integrator.h"
@@ -41,7 +42,28 @@ struct Resolved {
     int spp = 0, max_depth = 0, threads = 0;
     DiffractionConfig diffraction;
     bool diffracting = false;
+    /// The camera's light paths as run (Diffracted without diffraction: Off).
+    LightPaths light_paths = LightPaths::Off;
 };
+
+// Light paths: a camera's only, and a black background (it is not traced
+// from, so the paths it lights would be lost).
+LightPaths resolve_light_paths(const detail::SceneData& scene, const RenderSettings& settings,
+                               const Resolved& r) {
+    if (settings.light_paths == LightPaths::Off)
+        return LightPaths::Off;
+    if (!r.sensor.camera)
+        throw Error(Error::Kind::Usage,
+                    "--light-paths: is for cameras; an irradiance plane is light-traced by its "
+                    "own `light_tracing` key in the scene");
+    if (!is_black(scene.background))
+        throw Error(Error::Kind::Usage,
+                    "--light-paths: needs a black background (the scene's background is not "
+                    "traced from)");
+    if (settings.light_paths == LightPaths::Diffracted && !r.diffracting)
+        return LightPaths::Off;
+    return settings.light_paths;
+}
 
 void resolve(const detail::SceneData& scene, const RenderSettings& settings, Resolved& r) {
     const SceneRenderDefaults& defaults = scene.defaults;
@@ -60,12 +82,13 @@ void resolve(const detail::SceneData& scene, const RenderSettings& settings, Res
     // not turn it off; the parameters are checked even when it does not.
     r.diffraction = resolve_diffraction(defaults.diffraction.overridden_by(settings.diffraction));
     r.diffracting = scene.footprint && !settings.no_diffraction;
+    r.light_paths = resolve_light_paths(scene, settings, r);
 }
 
 // Measures the sensor into the film with `threads` threads; false when stopped.
 bool measure(const detail::SceneData& scene, const IntegratorSettings& integrator,
-             const Sensor& sensor, std::uint64_t seed, int spp, int threads, Film& film,
-             RenderProgress& progress) {
+             const Sensor& sensor, LightPaths light_paths, std::uint64_t seed, int spp, int threads,
+             Film& film, RenderProgress& progress, double& carried_light_paths) {
     // An arena of `threads` slots (the calling thread included) bounds this
     // render's parallelism. TBB caps its pool at the core count; more threads
     // than cores (oversubscription) were asked for explicitly, so lift the
@@ -85,12 +108,32 @@ bool measure(const detail::SceneData& scene, const IntegratorSettings& integrato
         film.set_all(cells);
         return true;
     }
+    // With light paths the camera's own paths leave theirs to them.
+    IntegratorSettings own = integrator;
+    own.light_paths = light_paths;
     const PixelEstimator estimate = [&](vec2 raster, Rng& rng, WorkCounters& c) {
-        return sensor.estimate(scene, integrator, raster, rng, c.rays, &c.diffraction);
+        return sensor.estimate(scene, own, raster, rng, c.rays, &c.diffraction);
     };
     bool finished = false;
     arena.execute([&] { finished = render_tiles(estimate, seed, spp, film, progress); });
-    return finished;
+    if (!finished || light_paths == LightPaths::Off)
+        return finished;
+    std::vector<double> pixels;
+    const std::uint64_t rays = static_cast<std::uint64_t>(film.width()) *
+                               static_cast<std::uint64_t>(film.height()) *
+                               static_cast<std::uint64_t>(spp);
+    arena.execute([&] {
+        pixels = trace_camera_light_paths(scene, integrator, *sensor.camera(), film.width(),
+                                          film.height(), light_paths, seed, rays, progress);
+    });
+    if (progress.stopped())
+        return false;
+    film.add_all(pixels);
+    carried_light_paths = 0.0;
+    for (const double v : pixels)
+        carried_light_paths += v / 3.0;
+    carried_light_paths *= static_cast<double>(spp);
+    return true;
 }
 
 void add_metadata(Image& image, const Sensor& sensor, const Resolved& r, std::uint64_t seed,
@@ -132,9 +175,13 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
     const std::uint64_t samples_total = static_cast<std::uint64_t>(film.width()) *
                                         static_cast<std::uint64_t>(film.height()) *
                                         static_cast<std::uint64_t>(r.spp);
-    RenderProgress progress(control, samples_total);
+    // Light paths trace as many rays as the camera traces pixel samples.
+    RenderProgress progress(control,
+                            r.light_paths == LightPaths::Off ? samples_total : 2 * samples_total);
     const auto t0 = std::chrono::steady_clock::now();
-    if (!measure(scene, integrator, *sensor, settings.seed, r.spp, r.threads, film, progress))
+    double carried_light_paths = 0.0;
+    if (!measure(scene, integrator, *sensor, r.light_paths, settings.seed, r.spp, r.threads, film,
+                 progress, carried_light_paths))
         throw Cancelled();
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -149,6 +196,7 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
         st.height = film.height();
         st.spp = r.spp;
         st.max_depth = r.max_depth;
+        st.carried_light_paths = carried_light_paths;
         st.diffraction = r.diffracting;
         st.wavelength_m = r.diffracting ? r.diffraction.wavelength_m : 0.0;
         // Every pixel holds spp samples: the mean of the film is the mean sample.

@@ -63,9 +63,9 @@ bool scatter(const detail::SceneData& scene, const IntegratorSettings& settings,
              VertexLighting* lighting) {
     if (scene.footprint && settings.diffraction) {
         diffraction::Lobe lobe;
-        const double p_lobe =
-            choose_lobe(*scene.footprint, *settings.diffraction, *it.material, it.sp.p, it.ng,
-                        path.o, path.d, path.diffractions, lobe, path.beta, rng, *dc);
+        const double p_lobe = choose_lobe(*scene.footprint, *settings.diffraction, *it.material,
+                                          it.sp.p, it.ng, path.o, path.d, path.diffractions,
+                                          path.surface_only, lobe, path.beta, rng, *dc);
         if (p_lobe > 0.0)
             return scatter_through_lobe(lobe, 1.0 / p_lobe, path, rng, *dc, lighting);
     }

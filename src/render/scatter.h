@@ -42,6 +42,10 @@ struct PathState {
     float prev_pdf = 0.0f;  ///< its density per unit solid angle, for MIS at emission it hits
     vec3 prev_p{0.0f};      ///< where it was chosen
     int diffractions = 0;   ///< lobes the path has passed through
+    /// Take no lobe: at a diffracting hit the shader continues with 1 - D
+    /// of the throughput (the lobe's paths are a camera's light paths',
+    /// render/camera_light_paths.h).
+    bool surface_only = false;
 };
 
 /// Next-event estimation at the vertex scatter() is at; each function adds

@@ -24,6 +24,8 @@ class CameraSensor final : public Sensor {
         return l;
     }
 
+    const Camera* camera() const override { return &camera_; }
+
     std::pair<std::string, std::string> kind_and_name() const override {
         return {"fsdiff:camera", name_};
     }

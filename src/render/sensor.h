@@ -45,6 +45,8 @@ class Sensor {
     /// Non-null when the sensor is measured by light tracing onto this
     /// plane instead of per pixel sample.
     virtual const IrradiancePlane* light_traced_plane() const { return nullptr; }
+    /// Non-null for a camera (its light paths connect to it).
+    virtual const Camera* camera() const { return nullptr; }
     /// EXR metadata: its kind and name ("fsdiff:camera", "front"), and its
     /// unit ("radiance W m^-2 sr^-1").
     virtual std::pair<std::string, std::string> kind_and_name() const = 0;

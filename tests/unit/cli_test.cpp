@@ -118,3 +118,32 @@ TEST_CASE("cli: Ctrl-C stops the render cleanly and writes nothing", "[cli]") {
     CHECK_FALSE(fs::exists(exr));
     CHECK(fs::is_empty(dir));
 }
+
+TEST_CASE("cli: --light-paths is a camera's and needs a black background", "[cli]") {
+    const std::string dir = temp_dir("cli_light_paths");
+    const std::string canyon = source_path("scenes/street_canyon.gltf");
+    const CliResult ok =
+        run_cli({"render", canyon, "-o", dir + "/ok.exr", "--spp", "2", "--resolution", "24x16",
+                 "--light-paths", "diffracted", "--stats", dir + "/ok.json", "-q"});
+    INFO(ok.output);
+    REQUIRE(ok.exit_code == 0);
+    std::ifstream in(dir + "/ok.json");
+    const auto stats = nlohmann::json::parse(in);
+    REQUIRE(stats.contains("carried"));  // the lit street, at least
+    CHECK(stats["carried"].contains("light_paths"));
+    const CliResult plane = run_cli({"render", canyon, "-o", dir + "/plane.exr",
+                                     "--irradiance-plane", "map", "--light-paths", "all", "-q"});
+    CHECK(plane.exit_code != 0);
+    CHECK(plane.output.find("--light-paths: is for cameras") != std::string::npos);
+    // valid_small.gltf with a grey background.
+    std::ifstream small(source_path("tests/inputs/valid_small.gltf"));
+    nlohmann::json j = nlohmann::json::parse(small);
+    j["scenes"][0]["extras"]["fsdiff"]["background"] = {0.1, 0.1, 0.1};
+    const std::string scene = dir + "/grey_background.gltf";
+    std::ofstream(scene) << j.dump();
+    const CliResult grey =
+        run_cli({"render", scene, "-o", dir + "/grey.exr", "--light-paths", "all", "-q"});
+    CHECK(grey.exit_code != 0);
+    CHECK(grey.output.find("needs a black background") != std::string::npos);
+    CHECK(!fs::exists(dir + "/grey.exr"));
+}

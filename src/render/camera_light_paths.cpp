@@ -1,0 +1,109 @@
+#include "render/camera_light_paths.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "geometry/ray_offset.h"
+#include "render/interaction.h"
+#include "render/light_tracer.h"
+#include "render/scatter.h"
+
+namespace fsdiff {
+
+namespace {
+
+// Connects a light ray's vertices to the camera and adds them to `pixels`
+// (not yet divided by the number of rays).
+class CameraConnections final : public LightRayObserver, public VertexLighting {
+  public:
+    CameraConnections(const detail::SceneData& scene, const Camera& camera, int width, int height,
+                      LightPaths mode, RayCounters& counters, std::vector<double>& pixels)
+        : scene_(scene),
+          camera_(camera),
+          width_(width),
+          height_(height),
+          mode_(mode),
+          counters_(counters),
+          pixels_(pixels) {}
+
+    void segment(const PathState&, float) override {}
+    VertexLighting* lighting() override { return this; }
+
+    // A lobe seen directly: the camera's own paths count it (Diffracted).
+    void at_lobe_exit(const diffraction::Lobe& lobe, const vec3& x, double scale,
+                      const PathState& path) override {
+        if (mode_ != LightPaths::All)
+            return;
+        CameraConnection c;
+        if (!camera_.connect(x, c))
+            return;
+        const glm::dvec3 w(c.w);
+        const double cos_o = glm::dot(w, lobe.aperture().d);
+        if (!(cos_o > 0.0))
+            return;
+        const double g = lobe.eval(lobe.to_xi(w)) * cos_o * scale;
+        add(path.beta * static_cast<float>(g), x, c);
+    }
+
+    void at_surface(const Interaction& it, const vec3& wo_local, const PathState& path) override {
+        if (mode_ == LightPaths::Diffracted && path.diffractions == 0)
+            return;  // the camera's own paths count it
+        const Bsdf& bsdf = *it.material->bsdf;
+        if (bsdf.is_delta())
+            return;
+        CameraConnection c;
+        if (!camera_.connect(it.sp.p, c))
+            return;
+        const Spectrum f = bsdf.eval(wo_local, it.frame.to_local(c.w));
+        add(path.beta * f, offset_ray_origin(it.sp, it.ng, c.w), c);
+    }
+
+  private:
+    void add(const Spectrum& power_times_f, const vec3& origin, const CameraConnection& c) {
+        if (is_black(power_times_f))
+            return;
+        ++counters_.shadow;
+        if (scene_.bvh.occluded(origin, c.target - origin, 1.0f))
+            return;
+        const Spectrum value = power_times_f * c.importance;
+        if (!std::isfinite(value.x + value.y + value.z))
+            return;
+        const int px = std::min(static_cast<int>(c.raster.x), width_ - 1);
+        const int py = std::min(static_cast<int>(c.raster.y), height_ - 1);
+        const std::size_t k = 3 * (static_cast<std::size_t>(py) * static_cast<std::size_t>(width_) +
+                                   static_cast<std::size_t>(px));
+        for (int ch = 0; ch < 3; ++ch)
+            pixels_[k + static_cast<std::size_t>(ch)] += static_cast<double>(value[ch]);
+    }
+
+    const detail::SceneData& scene_;
+    const Camera& camera_;
+    int width_, height_;
+    LightPaths mode_;
+    RayCounters& counters_;
+    std::vector<double>& pixels_;
+};
+
+}  // namespace
+
+std::vector<double> trace_camera_light_paths(const detail::SceneData& scene,
+                                             const IntegratorSettings& settings,
+                                             const Camera& camera, int width, int height,
+                                             LightPaths mode, std::uint64_t seed,
+                                             std::uint64_t rays, RenderProgress& progress) {
+    // Directional lights shoot at the geometry: only surfaces and lobes
+    // are connected to the camera.
+    const LightTracingBounds bounds{
+        0.5f * (scene.bounds_min + scene.bounds_max),
+        std::max(0.5f * glm::length(scene.bounds_max - scene.bounds_min), 1e-3f)};
+    const std::size_t size = 3 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+    return reduce_light_rays(seed, kLightPathStream, rays, size, progress,
+                             [&](Rng& rng, WorkCounters& counters, std::vector<double>& pixels) {
+                                 CameraConnections connections(scene, camera, width, height, mode,
+                                                               counters.rays, pixels);
+                                 trace_light_ray(scene, settings, bounds, rng, counters.rays,
+                                                 &counters.diffraction, connections);
+                             });
+}
+
+}  // namespace fsdiff
