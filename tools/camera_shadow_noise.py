@@ -35,8 +35,8 @@ def render(fsdiff, scene, out, spp, seed, extra):
                     "-q", *extra], check=True)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     with OpenEXR.File(out) as f:
-        ch = f.channels()
-        img = np.mean([np.array(ch[c].pixels, dtype=np.float64) for c in "RGB"], axis=0)
+        # OpenEXR 3 groups R, G, B into one "RGB" channel of shape (h, w, 3).
+        img = np.array(f.channels()["RGB"].pixels, dtype=np.float64).mean(axis=-1)
     return img, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
