@@ -64,6 +64,44 @@ double lobe_constant(int term, double mask_scale) {
     return (1.0 - f) * values[i] + f * values[i + 1];
 }
 
+namespace {
+
+// The specular component of a piece whose face has depth gradient g
+// (lobe.h): none for |g| <= 1 (no direction but xi = 0 has xi' = 0), nor
+// near |g| = 1, where xi_s reaches the unit circle and grad c diverges.
+template <typename Specular>
+Specular specular_proposal(glm::dvec2 g) {
+    Specular out;
+    const double gl = glm::length(g);
+    if (!(gl > 1.05) || !std::isfinite(gl))
+        return out;
+    const double r = 2.0 * gl / (1.0 + gl * gl);  // sin 2a
+    const double root = std::sqrt(std::max(0.0, 1.0 - r * r));
+    out.center = (r / gl) * g;
+    const glm::dvec2 grad_c = out.center / root;  // grad c(xi) = xi / sqrt(1 - |xi|^2)
+    const double a = 1.0 - g.x * grad_c.x, b = -g.x * grad_c.y;
+    const double c = -g.y * grad_c.x, d = 1.0 - g.y * grad_c.y;
+    const double det = a * d - b * c;
+    if (!(std::abs(det) > 1e-9) || !std::isfinite(det))
+        return out;
+    out.j[0] = a;
+    out.j[1] = b;
+    out.j[2] = c;
+    out.j[3] = d;
+    out.inverse[0] = d / det;
+    out.inverse[1] = -b / det;
+    out.inverse[2] = -c / det;
+    out.inverse[3] = a / det;
+    out.det = std::abs(det);
+    return out;
+}
+
+glm::dvec2 apply(const double (&m)[4], glm::dvec2 v) {
+    return {m[0] * v.x + m[1] * v.y, m[2] * v.x + m[3] * v.y};
+}
+
+}  // namespace
+
 Lobe::Lobe(Aperture aperture, const LobeSettings& settings)
     : aperture_(std::move(aperture)), settings_(settings) {
     const std::vector<EdgePiece>& edges = aperture_.edges;
@@ -73,6 +111,7 @@ Lobe::Lobe(Aperture aperture, const LobeSettings& settings)
     edge_power_.resize(edges.size());
     proposal_scale_.resize(edges.size());
     alpha1_odds_.resize(edges.size());
+    specular_.resize(edges.size());
     double sum = 0.0, length_weighted = 0.0;
     for (std::size_t j = 0; j < edges.size(); ++j) {
         const EdgePiece& e = edges[j];
@@ -83,6 +122,7 @@ Lobe::Lobe(Aperture aperture, const LobeSettings& settings)
         proposal_scale_[j] = aperture_.k * proposal_length(e, aperture_.sigma);
         const double t1 = d2 * tables::kSquareIntegral[0], t2 = m2 * tables::kSquareIntegral[1];
         alpha1_odds_[j] = t1 + t2 > 0.0 ? t1 / (t1 + t2) : 0.5;
+        specular_[j] = specular_proposal<SpecularProposal>(e.g);
         sum += edge_power_[j];
         length_weighted += edge_power_[j] * std::max(e.mask_length, len);
     }
@@ -137,21 +177,30 @@ double Lobe::eval(glm::dvec2 xi) const {
     return std::norm(field_.field(xi)) / aperture_.power;
 }
 
-double Lobe::mixture_pdf(glm::dvec2 xi) const {
+double Lobe::piece_pdf(std::size_t j, glm::dvec2 xi_shifted) const {
     const CanonicalDistribution& one = CanonicalDistribution::get(1);
     const CanonicalDistribution& two = CanonicalDistribution::get(2);
+    const glm::dvec2 e = aperture_.edges[j].e;
+    const double scale = proposal_scale_[j];  // k L, rad
+    const glm::dvec2 zeta =
+        (scale / glm::length(e)) *
+        glm::dvec2(glm::dot(e, xi_shifted), e.y * xi_shifted.x - e.x * xi_shifted.y);
+    const double q = alpha1_odds_[j];
+    return scale * scale * (q * one.pdf(zeta) + (1.0 - q) * two.pdf(zeta));
+}
+
+double Lobe::mixture_pdf(glm::dvec2 xi) const {
     double p = 0.0;
     for (std::size_t j = 0; j < aperture_.edges.size(); ++j) {
         const double w = edge_cdf_[j + 1] - edge_cdf_[j];
         if (!(w > 0.0))
             continue;
-        const glm::dvec2 e = aperture_.edges[j].e;
-        const double scale = proposal_scale_[j];  // k L, rad
-        const glm::dvec2 zeta =
-            (scale / glm::length(e)) * glm::dvec2(glm::dot(e, xi), e.y * xi.x - e.x * xi.y);
-        const double q = alpha1_odds_[j];
-        const double pz = q * one.pdf(zeta) + (1.0 - q) * two.pdf(zeta);
-        p += w * scale * scale * pz;
+        const SpecularProposal& sp = specular_[j];
+        if (sp.det > 0.0)
+            p += w * ((1.0 - kSpecularShare) * piece_pdf(j, xi) +
+                      kSpecularShare * sp.det * piece_pdf(j, apply(sp.j, xi - sp.center)));
+        else
+            p += w * piece_pdf(j, xi);
     }
     return p;
 }
@@ -175,12 +224,20 @@ LobeSample Lobe::sample(double u_select, glm::dvec2 u) const {
     } else {
         const double v = std::min((u_select - defensive) / (1.0 - defensive), 1.0);
         const std::size_t j = find_cdf_bin(edge_cdf_.data(), edge_cdf_.size() - 1, v);
-        const double within = (v - edge_cdf_[j]) / (edge_cdf_[j + 1] - edge_cdf_[j]);
+        double within = (v - edge_cdf_[j]) / (edge_cdf_[j + 1] - edge_cdf_[j]);
+        const SpecularProposal& sp = specular_[j];
+        bool specular = false;
+        if (sp.det > 0.0) {
+            specular = within < kSpecularShare;
+            within = specular ? within / kSpecularShare
+                              : (within - kSpecularShare) / (1.0 - kSpecularShare);
+        }
         const int term = within < alpha1_odds_[j] ? 1 : 2;
         const glm::dvec2 zeta = CanonicalDistribution::get(term).sample(u);
         const glm::dvec2 e = aperture_.edges[j].e;
         const glm::dvec2 e_hat = e / glm::length(e), m_hat(e_hat.y, -e_hat.x);
-        out.xi = (zeta.x * e_hat + zeta.y * m_hat) / proposal_scale_[j];
+        const glm::dvec2 drawn = (zeta.x * e_hat + zeta.y * m_hat) / proposal_scale_[j];
+        out.xi = specular ? sp.center + apply(sp.inverse, drawn) : drawn;
     }
     out.pdf = pdf(out.xi);
     if (glm::dot(out.xi, out.xi) < 1.0 && out.pdf > 0.0)

@@ -37,8 +37,17 @@
 //   coherently to that edge's narrower pattern), capped at 4 sigma: the
 //   beam's Gaussian profile along a longer edge limits its pattern's
 //   narrowness (lobe.cpp, proposal_length).
-// The cross term, the depth phase, the face slopes and the mask of longer
-// edges are left to the weights.
+// - a piece on a face steeper than 45 degrees to the beam (|g| > 1) has a
+//   second component: its face's own transform peaks where the shifted
+//   direction xi' = xi - c(xi) g (edge_wave.h) vanishes away from 0, at the
+//   face's specular direction xi_s = g^ 2|g| / (1 + |g|^2) (|xi_s| = sin 2a,
+//   tan a = |g|), where the mask leaves a ring of the lobe that the
+//   forward component misses (weights up to 1e4 on a street canyon's
+//   walls). With probability kSpecularShare the piece's zeta is drawn
+//   as above for xi', and xi = xi_s + J^-1 xi' with J = I - g (grad c)^T at
+//   xi_s, the map linearised there: p_xi = |det J| (k L)^2 p_zeta.
+// The cross term, the depth phase, the rest of the face slopes and the
+// mask of longer edges are left to the weights.
 #pragma once
 
 #include <optional>
@@ -48,6 +57,9 @@
 #include "diffraction/lobe_simd.h"
 
 namespace fsdiff::diffraction {
+
+/// The share of a steep piece's draws that go to its specular component.
+constexpr double kSpecularShare = 0.5;
 
 struct LobeSettings {
     /// Probability of the uniform-disk component of the sampler.
@@ -103,7 +115,16 @@ class Lobe {
     const std::vector<double>& edge_powers() const { return edge_power_; }
 
   private:
+    /// A piece's specular component (see above); active when det > 0.
+    struct SpecularProposal {
+        glm::dvec2 center{0.0};            ///< xi_s
+        double j[4] = {1, 0, 0, 1};        ///< J row-major: xi' = J (xi - xi_s)
+        double inverse[4] = {1, 0, 0, 1};  ///< J^-1 row-major
+        double det = 0;                    ///< |det J|
+    };
     double mixture_pdf(glm::dvec2 xi) const;
+    /// The density of piece j's canonical draw at xi' (its zeta frame).
+    double piece_pdf(std::size_t j, glm::dvec2 xi_shifted) const;
 
     Aperture aperture_;
     LobeSettings settings_;
@@ -114,6 +135,7 @@ class Lobe {
     std::vector<double> alpha1_odds_;  ///< q_j
     std::vector<double>
         proposal_scale_;  ///< k L_j of the proposal (lobe.cpp, proposal_length), rad
+    std::vector<SpecularProposal> specular_;
     double p0_hat_ = 0, d_ = 0, q_ = 0;
 };
 
