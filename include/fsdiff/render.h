@@ -71,6 +71,9 @@ struct RenderSettings {
     /// Light paths for a camera (not for an irradiance plane: its own
     /// `light_tracing` key chooses).
     LightPaths light_paths = LightPaths::Off;
+    /// A light path leaves each lobe in this many directions, each with
+    /// 1/n of its power (splitting: the lobe costs far more than a ray).
+    int light_lobe_splits = 4;
     /// Replaces the scene's diffraction parameters field by field.
     DiffractionParameters diffraction;
     /// Render as if no material had diffraction enabled.

@@ -63,9 +63,10 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
     const std::map<std::string, LightPaths> light_paths{
         {"all", LightPaths::All}, {"diffracted", LightPaths::Diffracted}, {"off", LightPaths::Off}};
     cmd->add_option("--light-paths", o.settings.light_paths,
-                    "A camera's light paths, traced from the lights and connected to the camera: "
-                    "off (default), diffracted (the paths through a diffraction; light bent into "
-                    "shadows and halos), or all (for comparisons)")
+                    "A camera's light paths, traced from the lights and connected to the camera "
+                    "(cameras only; needs a black background): off (default), diffracted (the "
+                    "paths through a diffraction: light bent into shadows, halos), or all (for "
+                    "comparisons)")
         ->transform(CLI::CheckedTransformer(light_paths, CLI::ignore_case))
         ->option_text("all|diffracted|off");
     cmd->add_option("--exposure", o.exposure, "Preview exposure in stops (default 0)");

@@ -81,6 +81,7 @@ Specular specular_proposal(glm::dvec2 g) {
     const glm::dvec2 grad_c = out.center / root;  // grad c(xi) = xi / sqrt(1 - |xi|^2)
     const double a = 1.0 - g.x * grad_c.x, b = -g.x * grad_c.y;
     const double c = -g.y * grad_c.x, d = 1.0 - g.y * grad_c.y;
+    // |det J| = (|g|^2 + 1) / (|g|^2 - 1) >= 1: the guard is for rounding.
     const double det = a * d - b * c;
     if (!(std::abs(det) > 1e-9) || !std::isfinite(det))
         return out;

@@ -37,7 +37,7 @@
 //   coherently to that edge's narrower pattern), capped at 4 sigma: the
 //   beam's Gaussian profile along a longer edge limits its pattern's
 //   narrowness (lobe.cpp, proposal_length).
-// - a piece on a face steeper than 45 degrees to the beam (|g| > 1) has a
+// - a piece on a face steeper than 45 degrees to the beam (|g| > 1.05) has a
 //   second component: its face's own transform peaks where the shifted
 //   direction xi' = xi - c(xi) g (edge_wave.h) vanishes away from 0, at the
 //   face's specular direction xi_s = g^ 2|g| / (1 + |g|^2) (|xi_s| = sin 2a,

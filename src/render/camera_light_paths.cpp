@@ -12,19 +12,19 @@ namespace fsdiff {
 
 namespace {
 
-// Connects a light ray's vertices to the camera and adds them to `pixels`
-// (not yet divided by the number of rays).
+// Connects a light ray's vertices to the camera and deposits them in their
+// pixels (not yet divided by the number of rays).
 class CameraConnections final : public LightRayObserver, public VertexLighting {
   public:
     CameraConnections(const detail::SceneData& scene, const Camera& camera, int width, int height,
-                      LightPaths mode, RayCounters& counters, std::vector<double>& pixels)
+                      LightPaths mode, RayCounters& counters, std::vector<LightDeposit>& deposits)
         : scene_(scene),
           camera_(camera),
           width_(width),
           height_(height),
           mode_(mode),
           counters_(counters),
-          pixels_(pixels) {}
+          deposits_(deposits) {}
 
     void segment(const PathState&, float) override {}
     VertexLighting* lighting() override { return this; }
@@ -73,7 +73,7 @@ class CameraConnections final : public LightRayObserver, public VertexLighting {
         const std::size_t k = 3 * (static_cast<std::size_t>(py) * static_cast<std::size_t>(width_) +
                                    static_cast<std::size_t>(px));
         for (int ch = 0; ch < 3; ++ch)
-            pixels_[k + static_cast<std::size_t>(ch)] += static_cast<double>(value[ch]);
+            deposits_.push_back({k + static_cast<std::size_t>(ch), static_cast<double>(value[ch])});
     }
 
     const detail::SceneData& scene_;
@@ -81,7 +81,7 @@ class CameraConnections final : public LightRayObserver, public VertexLighting {
     int width_, height_;
     LightPaths mode_;
     RayCounters& counters_;
-    std::vector<double>& pixels_;
+    std::vector<LightDeposit>& deposits_;
 };
 
 }  // namespace
@@ -97,13 +97,14 @@ std::vector<double> trace_camera_light_paths(const detail::SceneData& scene,
         0.5f * (scene.bounds_min + scene.bounds_max),
         std::max(0.5f * glm::length(scene.bounds_max - scene.bounds_min), 1e-3f)};
     const std::size_t size = 3 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-    return reduce_light_rays(seed, kLightPathStream, rays, size, progress,
-                             [&](Rng& rng, WorkCounters& counters, std::vector<double>& pixels) {
-                                 CameraConnections connections(scene, camera, width, height, mode,
-                                                               counters.rays, pixels);
-                                 trace_light_ray(scene, settings, bounds, rng, counters.rays,
-                                                 &counters.diffraction, connections);
-                             });
+    return reduce_light_rays(
+        seed, kLightPathStream, rays, size, progress,
+        [&](Rng& rng, WorkCounters& counters, std::vector<LightDeposit>& deposits) {
+            CameraConnections connections(scene, camera, width, height, mode, counters.rays,
+                                          deposits);
+            trace_light_ray(scene, settings, bounds, rng, counters.rays, &counters.diffraction,
+                            connections);
+        });
 }
 
 }  // namespace fsdiff

@@ -12,7 +12,7 @@
 // deterministically.
 //
 // The connection. At a surface vertex x hit by a ray of power P (W) from
-// direction -d, the pixel x projects to gains P f(-d, w_c) |cos| W_c
+// direction -d, the pixel x projects to gains P f W_c
 // (Camera::connect: W_c is the pixel's importance times cos theta_c / r^2),
 // f the shader's "BSDF times cosine" towards the camera (w_c, the
 // shader's eval with the light's side as wo: the shaders are symmetric
@@ -28,14 +28,20 @@
 // shader choice at their first vertex no later vertex takes a lobe (its
 // shader continues with 1 - D of the throughput, PathState::surface_only),
 // so every term of the vertex mixture g + (1 - D) f
-// (render/diffraction_vertex.h) is counted once; a lobe the camera sees
+// (render/diffraction_vertex.h) is counted once, as far as both sides
+// build a lobe at the vertex (where only one does, because the other's
+// arriving segment is shorter than the far-field length, the D share is
+// counted twice or not at all: it matters only for a diffracting surface
+// that reflects, within 20 lambda of a bounce); a lobe the camera sees
 // directly stays theirs (a light path would put its whole lobe value into
 // one pixel: fireflies). All: every path whose vertex nearest the camera
 // is a lobe or a non-delta choice; camera rays then count emission they
 // see directly and continue through delta choices only.
 //
 // Estimator: N light rays (N = pixels x spp) add P f W_c / N per
-// connection; the result is radiance, W m^-2 sr^-1, per channel.
+// connection; the result is radiance, W m^-2 sr^-1, per channel. A light
+// ray leaves each lobe in IntegratorSettings::light_lobe_splits directions
+// (splitting; render/scatter.h).
 #pragma once
 
 #include <cstdint>

@@ -39,6 +39,10 @@ struct IntegratorSettings {
     /// they leave the paths the light paths count to them (Off for every
     /// other sensor and for the light paths themselves).
     LightPaths light_paths = LightPaths::Off;
+    /// Directions a light ray leaves a lobe in (splitting: building the
+    /// lobe is the costly part, a direction is cheap), each with 1/n of
+    /// its power; 1 for paths from sensors.
+    int light_lobe_splits = 1;
     /// Unique to each render (for caches that live beyond one sample).
     std::uint64_t render_id = 0;
 };

@@ -1,7 +1,6 @@
 #include "render/light_tracer.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_reduce.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -24,12 +23,12 @@ LightTracingBounds bounds_of(const detail::SceneData& scene, const IrradiancePla
     return {0.5f * (lo + hi), std::max(0.5f * glm::length(hi - lo), 1e-3f)};
 }
 
-// Adds each crossing of the plane to its cell (not yet divided by the
+// Deposits each crossing of the plane in its cell (not yet divided by the
 // number of rays).
 class PlaneCrossings final : public LightRayObserver {
   public:
-    PlaneCrossings(const IrradiancePlane& plane, std::vector<double>& cells)
-        : plane_(plane), cells_(cells) {}
+    PlaneCrossings(const IrradiancePlane& plane, std::vector<LightDeposit>& deposits)
+        : plane_(plane), deposits_(deposits) {}
     void segment(const PathState& ray, float t_hit) override {
         std::size_t cell = 0;
         double factor = 0;
@@ -38,13 +37,13 @@ class PlaneCrossings final : public LightRayObserver {
         const double value =
             factor * static_cast<double>(ray.beta.x + ray.beta.y + ray.beta.z) / 3.0;
         if (std::isfinite(value))
-            cells_[cell] += value;
+            deposits_.push_back({cell, value});
     }
     VertexLighting* lighting() override { return nullptr; }
 
   private:
     const IrradiancePlane& plane_;
-    std::vector<double>& cells_;
+    std::vector<LightDeposit>& deposits_;
 };
 
 }  // namespace
@@ -66,52 +65,72 @@ void trace_light_ray(const detail::SceneData& scene, const IntegratorSettings& s
     ray.beta = e.power / pmf;
     ray.o = e.o;
     ray.d = e.d;
-    // Russian roulette compares the ray's power with its power at the light.
-    const float start_power = max_component(ray.beta);
     ++counters.camera;
-    for (int depth = 0;; ++depth) {
-        const RayHit hit = scene.bvh.intersect(ray.o, ray.d);
-        observer.segment(ray, hit.valid() ? hit.t : std::numeric_limits<float>::infinity());
-        if (!hit.valid() || depth >= settings.max_depth)
-            break;
-        const Interaction it = make_interaction(scene, hit);
-        if (!scatter(scene, settings, Transport::Importance, it, ray, rng, diffraction_counters,
-                     observer.lighting()))
-            break;
-        ++counters.bounce;
-        if (!survive_russian_roulette(settings, depth, start_power, ray, rng))
-            break;
+    // Russian roulette compares a ray's power with its power at the light,
+    // divided by the splits it came through (a split ray is one of n).
+    struct Pending {
+        PathState ray;
+        int depth;
+        float reference;
+    };
+    std::vector<Pending> pending{{ray, 0, max_component(ray.beta)}};
+    std::vector<PathState> splits;
+    while (!pending.empty()) {
+        Pending p = pending.back();
+        pending.pop_back();
+        for (int depth = p.depth;; ++depth) {
+            const RayHit hit = scene.bvh.intersect(p.ray.o, p.ray.d);
+            observer.segment(p.ray, hit.valid() ? hit.t : std::numeric_limits<float>::infinity());
+            if (!hit.valid() || depth >= settings.max_depth)
+                break;
+            const Interaction it = make_interaction(scene, hit);
+            splits.clear();
+            const int diffractions = p.ray.diffractions;
+            if (!scatter(scene, settings, Transport::Importance, it, p.ray, rng,
+                         diffraction_counters, observer.lighting(), &splits))
+                break;
+            ++counters.bounce;
+            if (p.ray.diffractions > diffractions && settings.light_lobe_splits > 1)
+                p.reference /= static_cast<float>(settings.light_lobe_splits);
+            for (PathState& s : splits)
+                if (survive_russian_roulette(settings, depth, p.reference, s, rng))
+                    pending.push_back({s, depth + 1, p.reference});
+            if (!survive_russian_roulette(settings, depth, p.reference, p.ray, rng))
+                break;
+        }
     }
 }
 
 std::vector<double> reduce_light_rays(std::uint64_t seed, std::uint64_t stream, std::uint64_t rays,
                                       std::size_t size, RenderProgress& progress,
                                       const LightRayTrace& trace) {
-    // Small enough that a stop is seen within ~1 s at ~1 ms per lobe.
-    constexpr std::uint64_t kChunk = 1024;
+    // Small enough that a stop is seen within ~1 s at ~1 ms per lobe; a
+    // batch holds a few deposits per ray: a few MB.
+    constexpr std::uint64_t kChunk = 1024, kBatch = 64;
     const std::uint64_t chunks = (rays + kChunk - 1) / kChunk;
-    std::vector<double> sums = tbb::parallel_deterministic_reduce(
-        tbb::blocked_range<std::uint64_t>(0, chunks, 1), std::vector<double>(size, 0.0),
-        [&](const tbb::blocked_range<std::uint64_t>& range, std::vector<double> acc) {
-            for (std::uint64_t chunk = range.begin(); chunk != range.end(); ++chunk) {
-                if (progress.stop_requested())
-                    return acc;
-                WorkCounters counters;
-                const std::uint64_t end = std::min(rays, (chunk + 1) * kChunk);
-                for (std::uint64_t i = chunk * kChunk; i < end; ++i) {
-                    Rng rng = Rng::for_sample(seed, i, stream);
-                    trace(rng, counters, acc);
-                }
-                counters.samples = end - chunk * kChunk;
-                progress.finished(counters);
-            }
-            return acc;
-        },
-        [](std::vector<double> a, const std::vector<double>& b) {
-            for (std::size_t k = 0; k < a.size(); ++k)
-                a[k] += b[k];
-            return a;
-        });
+    std::vector<double> sums(size, 0.0);
+    std::vector<std::vector<LightDeposit>> batch(kBatch);
+    const auto trace_chunk = [&](std::uint64_t chunk, std::vector<LightDeposit>& deposits) {
+        deposits.clear();
+        if (progress.stop_requested())
+            return;
+        WorkCounters counters;
+        const std::uint64_t begin = chunk * kChunk, end = std::min(rays, begin + kChunk);
+        for (std::uint64_t i = begin; i < end; ++i) {
+            Rng rng = Rng::for_sample(seed, i, stream);
+            trace(rng, counters, deposits);
+        }
+        counters.samples = end - begin;
+        progress.finished(counters);
+    };
+    for (std::uint64_t first = 0; first < chunks && !progress.stop_requested(); first += kBatch) {
+        const std::uint64_t count = std::min(kBatch, chunks - first);
+        tbb::parallel_for(std::uint64_t{0}, count,
+                          [&](std::uint64_t c) { trace_chunk(first + c, batch[c]); });
+        for (std::uint64_t c = 0; c < count; ++c)
+            for (const LightDeposit& d : batch[c])
+                sums[d.index] += d.value;
+    }
     for (double& v : sums)
         v /= static_cast<double>(rays);
     return sums;
@@ -124,12 +143,13 @@ std::vector<double> trace_light_rays(const detail::SceneData& scene,
     const std::size_t cell_count =
         static_cast<std::size_t>(plane.columns()) * static_cast<std::size_t>(plane.rows());
     const LightTracingBounds bounds = bounds_of(scene, plane);
-    return reduce_light_rays(seed, 0, rays, cell_count, progress,
-                             [&](Rng& rng, WorkCounters& counters, std::vector<double>& cells) {
-                                 PlaneCrossings crossings(plane, cells);
-                                 trace_light_ray(scene, settings, bounds, rng, counters.rays,
-                                                 &counters.diffraction, crossings);
-                             });
+    return reduce_light_rays(
+        seed, 0, rays, cell_count, progress,
+        [&](Rng& rng, WorkCounters& counters, std::vector<LightDeposit>& deposits) {
+            PlaneCrossings crossings(plane, deposits);
+            trace_light_ray(scene, settings, bounds, rng, counters.rays, &counters.diffraction,
+                            crossings);
+        });
 }
 
 }  // namespace fsdiff

@@ -19,7 +19,10 @@
 // planes farther than R_f from diffracting geometry.
 //
 // Lights only: the background radiance is not traced from. Russian
-// roulette compares a ray's power with its power at the light.
+// roulette compares a ray's power with its power at the light, divided by
+// the splits it came through (IntegratorSettings::light_lobe_splits: a
+// camera's light paths leave a lobe in several directions; a plane's rays
+// do not split).
 //
 // Estimator: with N rays of power P_i (W, EmissionSample), a crossing of a
 // cell of area A adds P_i / (N A) in planar mode (front-side crossings,
@@ -76,16 +79,25 @@ void trace_light_ray(const detail::SceneData& scene, const IntegratorSettings& s
                      const LightTracingBounds& bounds, Rng& rng, RayCounters& counters,
                      DiffractionCounters* diffraction_counters, LightRayObserver& observer);
 
-/// Runs `trace(rng, counters, sums)` for light rays 0 .. rays - 1, ray i with
-/// the stream Rng::for_sample(seed, i, stream), and returns the element-wise
-/// sums of `size` numbers divided by `rays`. Rays go in chunks of a fixed
-/// size, summed by a reduction whose tree depends only on the number of
-/// chunks: the result is bit-identical for any thread count. Call inside
-/// the task arena that bounds the threads. progress.stop_requested() is
-/// polled before every chunk (true: return early, the result incomplete);
-/// each finished chunk is reported to progress.finished() (its samples are
-/// light rays).
-using LightRayTrace = std::function<void(Rng&, WorkCounters&, std::vector<double>&)>;
+/// One addition a light ray makes to the sensor's sums: element `index`
+/// gains `value` (the sensor's unit times the number of rays).
+struct LightDeposit {
+    std::size_t index = 0;
+    double value = 0;
+};
+
+/// Runs `trace(rng, counters, deposits)` for light rays 0 .. rays - 1, ray i
+/// with the stream Rng::for_sample(seed, i, stream), and returns the sums of
+/// `size` numbers its deposits make, divided by `rays`. Rays go in chunks of
+/// a fixed size, traced in parallel a batch of chunks at a time; each
+/// batch's deposits are then added in chunk and ray order, so the result is
+/// bit-identical for any thread count and memory does not grow with `size`
+/// times the threads (a camera's 3 numbers per pixel). Call inside the task
+/// arena that bounds the threads. progress.stop_requested() is polled
+/// before every chunk (true: return early, the result incomplete); each
+/// finished chunk is reported to progress.finished() (its samples are light
+/// rays).
+using LightRayTrace = std::function<void(Rng&, WorkCounters&, std::vector<LightDeposit>&)>;
 std::vector<double> reduce_light_rays(std::uint64_t seed, std::uint64_t stream, std::uint64_t rays,
                                       std::size_t size, RenderProgress& progress,
                                       const LightRayTrace& trace);

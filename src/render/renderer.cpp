@@ -56,12 +56,12 @@ LightPaths resolve_light_paths(const detail::SceneData& scene, const RenderSetti
         throw Error(Error::Kind::Usage,
                     "--light-paths: is for cameras; an irradiance plane is light-traced by its "
                     "own `light_tracing` key in the scene");
+    if (settings.light_paths == LightPaths::Diffracted && !r.diffracting)
+        return LightPaths::Off;  // nothing diffracts: nothing for them to do
     if (!is_black(scene.background))
         throw Error(Error::Kind::Usage,
                     "--light-paths: needs a black background (the scene's background is not "
                     "traced from)");
-    if (settings.light_paths == LightPaths::Diffracted && !r.diffracting)
-        return LightPaths::Off;
     return settings.light_paths;
 }
 
@@ -78,6 +78,7 @@ void resolve(const detail::SceneData& scene, const RenderSettings& settings, Res
                     ? settings.threads
                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     check_range("threads", r.threads, 1, 4096);
+    check_range("light-lobe-splits", settings.light_lobe_splits, 1, 64);
     // Diffraction runs when some material asks for it and the caller did
     // not turn it off; the parameters are checked even when it does not.
     r.diffraction = resolve_diffraction(defaults.diffraction.overridden_by(settings.diffraction));
@@ -87,8 +88,9 @@ void resolve(const detail::SceneData& scene, const RenderSettings& settings, Res
 
 // Measures the sensor into the film with `threads` threads; false when stopped.
 bool measure(const detail::SceneData& scene, const IntegratorSettings& integrator,
-             const Sensor& sensor, LightPaths light_paths, std::uint64_t seed, int spp, int threads,
-             Film& film, RenderProgress& progress, double& carried_light_paths) {
+             const Sensor& sensor, LightPaths light_paths, int light_lobe_splits,
+             std::uint64_t seed, int spp, int threads, Film& film, RenderProgress& progress,
+             double& carried_light_paths) {
     // An arena of `threads` slots (the calling thread included) bounds this
     // render's parallelism. TBB caps its pool at the core count; more threads
     // than cores (oversubscription) were asked for explicitly, so lift the
@@ -122,8 +124,10 @@ bool measure(const detail::SceneData& scene, const IntegratorSettings& integrato
     const std::uint64_t rays = static_cast<std::uint64_t>(film.width()) *
                                static_cast<std::uint64_t>(film.height()) *
                                static_cast<std::uint64_t>(spp);
+    IntegratorSettings light = integrator;
+    light.light_lobe_splits = light_lobe_splits;
     arena.execute([&] {
-        pixels = trace_camera_light_paths(scene, integrator, *sensor.camera(), film.width(),
+        pixels = trace_camera_light_paths(scene, light, *sensor.camera(), film.width(),
                                           film.height(), light_paths, seed, rays, progress);
     });
     if (progress.stopped())
@@ -180,8 +184,8 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
                             r.light_paths == LightPaths::Off ? samples_total : 2 * samples_total);
     const auto t0 = std::chrono::steady_clock::now();
     double carried_light_paths = 0.0;
-    if (!measure(scene, integrator, *sensor, r.light_paths, settings.seed, r.spp, r.threads, film,
-                 progress, carried_light_paths))
+    if (!measure(scene, integrator, *sensor, r.light_paths, settings.light_lobe_splits,
+                 settings.seed, r.spp, r.threads, film, progress, carried_light_paths))
         throw Cancelled();
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

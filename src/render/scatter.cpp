@@ -1,5 +1,6 @@
 #include "render/scatter.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "render/diffraction_vertex.h"
@@ -9,9 +10,12 @@ namespace fsdiff {
 namespace {
 
 // Through the lobe taken with probability 1 / scale: an exit point, the
-// vertex's next-event estimation there, then a lobe direction.
-bool scatter_through_lobe(const diffraction::Lobe& lobe, double scale, PathState& path, Rng& rng,
-                          DiffractionCounters& dc, VertexLighting* lighting) {
+// vertex's next-event estimation there, then `directions` lobe directions
+// (the first into `path`, the others appended to `splits`), each with
+// 1 / directions of the throughput.
+bool scatter_through_lobe(const diffraction::Lobe& lobe, double scale, int directions,
+                          PathState& path, Rng& rng, DiffractionCounters& dc,
+                          VertexLighting* lighting, std::vector<PathState>* splits) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto exit = lobe.sample_exit_point(rng.uniform(), {rng.uniform(), rng.uniform()});
     if (!exit) {
@@ -21,20 +25,29 @@ bool scatter_through_lobe(const diffraction::Lobe& lobe, double scale, PathState
     const vec3 x(*exit);
     if (lighting)
         lighting->at_lobe_exit(lobe, x, scale, path);
-    LobeContinuation next;
-    const bool ok = sample_lobe_direction(lobe, scale, rng, next);
+    const PathState arriving = path;
+    bool any = false;
+    for (int i = 0; i < directions; ++i) {
+        LobeContinuation next;
+        if (!sample_lobe_direction(lobe, scale / directions, rng, next))
+            continue;
+        PathState out = arriving;
+        out.beta *= next.throughput_factor;
+        out.specular = false;
+        out.prev_pdf = next.pdf;
+        out.prev_p = x;
+        out.o = x;  // off every surface: outside the projected obstacle (lobe.h)
+        out.d = next.d;
+        ++out.diffractions;
+        ++dc.diffracted;
+        if (!any)
+            path = out;
+        else
+            splits->push_back(out);
+        any = true;
+    }
     dc.eval_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!ok)
-        return false;
-    path.beta *= next.throughput_factor;
-    path.specular = false;
-    path.prev_pdf = next.pdf;
-    path.prev_p = x;
-    path.o = x;  // off every surface: outside the projected obstacle (lobe.h)
-    path.d = next.d;
-    ++path.diffractions;
-    ++dc.diffracted;
-    return true;
+    return any;
 }
 
 bool scatter_at_surface(const Interaction& it, Transport mode, PathState& path, Rng& rng,
@@ -60,14 +73,17 @@ bool scatter_at_surface(const Interaction& it, Transport mode, PathState& path, 
 
 bool scatter(const detail::SceneData& scene, const IntegratorSettings& settings, Transport mode,
              const Interaction& it, PathState& path, Rng& rng, DiffractionCounters* dc,
-             VertexLighting* lighting) {
+             VertexLighting* lighting, std::vector<PathState>* splits) {
     if (scene.footprint && settings.diffraction) {
         diffraction::Lobe lobe;
         const double p_lobe = choose_lobe(*scene.footprint, *settings.diffraction, *it.material,
                                           it.sp.p, it.ng, path.o, path.d, path.diffractions,
                                           path.surface_only, lobe, path.beta, rng, *dc);
-        if (p_lobe > 0.0)
-            return scatter_through_lobe(lobe, 1.0 / p_lobe, path, rng, *dc, lighting);
+        if (p_lobe > 0.0) {
+            const int directions = splits ? std::max(1, settings.light_lobe_splits) : 1;
+            return scatter_through_lobe(lobe, 1.0 / p_lobe, directions, path, rng, *dc, lighting,
+                                        splits);
+        }
     }
     return scatter_at_surface(it, mode, path, rng, lighting);
 }

@@ -1,12 +1,16 @@
 // A camera's light paths (render/camera_light_paths.h) against its own
 // paths: the same image, per region, with every path counted once, for a
 // perspective and an orthographic camera, a mirror seen by the camera and
-// diffraction into a shadow; the same image for any thread count.
+// diffraction into a shadow; splitting at lobes against none;
+// Camera::connect against Camera::generate; the same image for any thread
+// count.
 #include <catch2/catch.hpp>
 
 #include <functional>
 
+#include "core/rng.h"
 #include "fsdiff/render.h"
+#include "render/camera.h"
 #include "render/light.h"
 #include "tests/render/render_stats.h"
 #include "tests/support/scene_builder.h"
@@ -109,6 +113,52 @@ TEST_CASE("a camera's light paths and its own paths see the same room", "[stat][
         check_same_image(
             own, all, 4, [](int, int) { return true; },
             orthographic ? "orthographic" : "perspective");
+        // The four corner regions pooled: a wrong power of cos theta in the
+        // perspective importance would be off by up to 13 % there.
+        RunningStats level, diff;
+        for (const int ry : {0, 7})
+            for (const int rx : {0, 7})
+                for (int y = ry * 4; y < (ry + 1) * 4; ++y)
+                    for (int x = rx * 4; x < (rx + 1) * 4; ++x) {
+                        level.add(channel_mean(own, x, y));
+                        diff.add(channel_mean(own, x, y) - channel_mean(all, x, y));
+                    }
+        INFO("corners: " << level.mean() << ", light paths differ by " << diff.mean() << " +- "
+                         << diff.std_error());
+        CHECK(t_test(diff, 0.0).p_value > 0.01);
+        CHECK(diff.std_error() < 0.03 * level.mean());
+    }
+}
+
+TEST_CASE("Camera::connect inverts Camera::generate", "[render]") {
+    for (const bool orthographic : {false, true}) {
+        CameraDesc desc;
+        desc.orthographic = orthographic;
+        desc.yfov = 0.9f;
+        desc.ymag = 1.5f;
+        desc.znear = 0.2f;
+        desc.to_world =
+            test::look_along(vec3(1, 2, 3), glm::normalize(vec3(0.3f, -0.4f, -1)), vec3(0, 1, 0));
+        const Camera camera(desc, 40, 30);
+        Rng rng(3, 4);
+        for (int i = 0; i < 200; ++i) {
+            const vec2 raster(40.0f * rng.uniform(), 30.0f * rng.uniform());
+            const CameraRay ray = camera.generate(raster);
+            const vec3 x = ray.o + ray.d * (0.5f + 10.0f * rng.uniform());
+            CameraConnection c;
+            REQUIRE(camera.connect(x, c));
+            CHECK(c.raster.x == Approx(raster.x).margin(1e-3));
+            CHECK(c.raster.y == Approx(raster.y).margin(1e-3));
+            CHECK(glm::dot(c.w, -ray.d) == Approx(1.0f).margin(1e-5));
+            CHECK(glm::length(c.target - ray.o) < 1e-4f);  // the camera ray's start
+            CHECK(c.importance > 0.0f);
+        }
+        // Nearer than znear, and outside the image: not seen.
+        CameraConnection c;
+        const CameraRay centre = camera.generate(vec2(20, 15));
+        CHECK_FALSE(camera.connect(centre.o - centre.d * 0.1f, c));
+        const CameraRay outside = camera.generate(vec2(-5, 15));
+        CHECK_FALSE(camera.connect(outside.o + outside.d * 3.0f, c));
     }
 }
 
@@ -135,7 +185,7 @@ TEST_CASE("a camera's light paths: light bent around a corner, every path counte
     b.data().defaults.diffraction.far_field_wavelengths = 0.0;
     const auto scene = b.build();
     const auto run = [&](LightPaths lp, std::uint64_t seed, RenderStats* stats = nullptr,
-                         bool diffraction = true, int spp = 4096) {
+                         bool diffraction = true, int spp = 4096, int splits = 4) {
         RenderSettings s;
         s.width = 16;
         s.height = 16;
@@ -143,6 +193,7 @@ TEST_CASE("a camera's light paths: light bent around a corner, every path counte
         s.max_depth = 2;
         s.seed = seed;
         s.light_paths = lp;
+        s.light_lobe_splits = splits;
         s.no_diffraction = !diffraction;
         return render(*scene, s, stats);
     };
@@ -151,6 +202,7 @@ TEST_CASE("a camera's light paths: light bent around a corner, every path counte
     const Image off = run(LightPaths::Off, 2, nullptr, true, 16384);
     const Image diffracted = run(LightPaths::Diffracted, 3, &d_stats);
     const Image all = run(LightPaths::All, 4);
+    const Image unsplit = run(LightPaths::Diffracted, 5, nullptr, true, 4096, 1);
     INFO("diffracted: carried by paths " << d_stats.carried_paths << ", by light paths "
                                          << d_stats.carried_light_paths);
     CHECK(d_stats.carried_light_paths > 0.0);
@@ -186,6 +238,18 @@ TEST_CASE("a camera's light paths: light bent around a corner, every path counte
                            << diff.mean() << " +- " << diff.std_error() << ", p = " << t.p_value);
         CHECK(t.p_value > 0.01);
         CHECK(level.mean() > 0.0);
+        CHECK(diff.std_error() < 0.1 * level.mean());
+    }
+    {
+        // Splitting at lobes (4 directions, a quarter of the power each)
+        // against none: the same image.
+        check_same_image(unsplit, diffracted, 4, lit, "unsplit vs split, lit");
+        RunningStats level, diff;
+        shadow(unsplit, diffracted, level, diff);
+        const TTestResult t = t_test(diff, 0.0);
+        INFO(level.count() << " shadow pixels: split " << level.mean() << ", unsplit differs by "
+                           << diff.mean() << " +- " << diff.std_error() << ", p = " << t.p_value);
+        CHECK(t.p_value > 0.01);
         CHECK(diff.std_error() < 0.1 * level.mean());
     }
     {
