@@ -18,8 +18,22 @@ struct Child {
 };
 
 Child spawn(const std::vector<std::string>& args) {
+    // Everything the child needs is built before fork(): tests spawn from
+    // several threads, and a child of a multithreaded process may call only
+    // async-signal-safe functions before execv (a malloc there can wait
+    // forever on a lock another thread held at the fork; it did, under
+    // ASan).
+    std::string exe = FSDIFF_CLI_PATH;
+    std::vector<std::string> copy = args;
+    std::vector<char*> argv;
+    argv.push_back(exe.data());
+    for (auto& a : copy)
+        argv.push_back(a.data());
+    argv.push_back(nullptr);
+    // Close-on-exec: a child spawned at the same time by another thread
+    // must not hold this pipe open (its reader would wait for that child).
     int fds[2];
-    if (pipe(fds) != 0)
+    if (pipe2(fds, O_CLOEXEC) != 0)
         throw std::runtime_error("pipe failed");
     const pid_t pid = fork();
     if (pid < 0)
@@ -32,13 +46,6 @@ Child spawn(const std::vector<std::string>& args) {
         const int devnull = open("/dev/null", O_RDONLY);
         if (devnull >= 0)
             dup2(devnull, STDIN_FILENO);
-        std::vector<char*> argv;
-        std::string exe = FSDIFF_CLI_PATH;
-        argv.push_back(exe.data());
-        std::vector<std::string> copy = args;
-        for (auto& a : copy)
-            argv.push_back(a.data());
-        argv.push_back(nullptr);
         execv(exe.c_str(), argv.data());
         _exit(127);
     }
