@@ -89,19 +89,17 @@ class CameraConnections final : public LightRayObserver, public VertexLighting {
 std::vector<double> trace_camera_light_paths(const detail::SceneData& scene,
                                              const IntegratorSettings& settings,
                                              const Camera& camera, int width, int height,
-                                             LightPaths mode, std::uint64_t seed,
-                                             std::uint64_t rays, RenderProgress& progress) {
+                                             std::uint64_t seed, std::uint64_t rays,
+                                             RenderProgress& progress) {
     // Directional lights shoot at the geometry: only surfaces and lobes
     // are connected to the camera.
-    const LightTracingBounds bounds{
-        0.5f * (scene.bounds_min + scene.bounds_max),
-        std::max(0.5f * glm::length(scene.bounds_max - scene.bounds_min), 1e-3f)};
+    const LightTracingBounds bounds = scene_light_tracing_bounds(scene);
     const std::size_t size = 3 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
     return reduce_light_rays(
         seed, kLightPathStream, rays, size, progress,
         [&](Rng& rng, WorkCounters& counters, std::vector<LightDeposit>& deposits) {
-            CameraConnections connections(scene, camera, width, height, mode, counters.rays,
-                                          deposits);
+            CameraConnections connections(scene, camera, width, height, settings.light_paths,
+                                          counters.rays, deposits);
             trace_light_ray(scene, settings, bounds, rng, counters.rays, &counters.diffraction,
                             connections);
         });

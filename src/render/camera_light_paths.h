@@ -61,13 +61,13 @@ namespace fsdiff {
 constexpr std::uint64_t kLightPathStream = std::uint64_t{1} << 32;
 
 /// Traces `rays` light rays and connects their vertices to `camera` (an
-/// image of width x height) as `mode` says (not Off); returns radiance per
-/// pixel and channel (row-major, R G B), bit-identical for any thread
-/// count (reduce_light_rays).
+/// image of width x height) as settings.light_paths says (not Off);
+/// returns radiance per pixel and channel (row-major, R G B), bit-identical
+/// for any thread count (reduce_light_rays).
 std::vector<double> trace_camera_light_paths(const detail::SceneData& scene,
                                              const IntegratorSettings& settings,
                                              const Camera& camera, int width, int height,
-                                             LightPaths mode, std::uint64_t seed,
-                                             std::uint64_t rays, RenderProgress& progress);
+                                             std::uint64_t seed, std::uint64_t rays,
+                                             RenderProgress& progress);
 
 }  // namespace fsdiff

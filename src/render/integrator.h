@@ -37,11 +37,12 @@ struct IntegratorSettings {
     Connections connections = Connections::Off;
     /// A camera's paths beside its light paths (render/camera_light_paths.h):
     /// they leave the paths the light paths count to them (Off for every
-    /// other sensor and for the light paths themselves).
+    /// other sensor; light rays do not read it).
     LightPaths light_paths = LightPaths::Off;
     /// Directions a light ray leaves a lobe in (splitting: building the
     /// lobe is the costly part, a direction is cheap), each with 1/n of
-    /// its power; 1 for paths from sensors.
+    /// its power. Only light rays split (render/scatter.h); a light-traced
+    /// plane's use 1.
     int light_lobe_splits = 1;
     /// Unique to each render (for caches that live beyond one sample).
     std::uint64_t render_id = 0;

@@ -13,6 +13,13 @@ namespace fsdiff {
 
 namespace {
 
+// The sphere around the box [lo, hi] (at least 1 mm).
+LightTracingBounds sphere_around(const vec3& lo, const vec3& hi) {
+    return {0.5f * (lo + hi), std::max(0.5f * glm::length(hi - lo), 1e-3f)};
+}
+
+// The scene and the plane (a plane outside the geometry is still lit
+// directly).
 LightTracingBounds bounds_of(const detail::SceneData& scene, const IrradiancePlane& plane) {
     vec3 lo = scene.bounds_min, hi = scene.bounds_max;
     const auto w = static_cast<float>(plane.columns()), h = static_cast<float>(plane.rows());
@@ -20,7 +27,7 @@ LightTracingBounds bounds_of(const detail::SceneData& scene, const IrradiancePla
         lo = glm::min(lo, plane.point(r));
         hi = glm::max(hi, plane.point(r));
     }
-    return {0.5f * (lo + hi), std::max(0.5f * glm::length(hi - lo), 1e-3f)};
+    return sphere_around(lo, hi);
 }
 
 // Deposits each crossing of the plane in its cell (not yet divided by the
@@ -34,8 +41,7 @@ class PlaneCrossings final : public LightRayObserver {
         double factor = 0;
         if (!plane_.crossing(ray.o, ray.d, t_hit, cell, factor))
             return;
-        const double value =
-            factor * static_cast<double>(ray.beta.x + ray.beta.y + ray.beta.z) / 3.0;
+        const double value = factor * channel_mean(ray.beta);
         if (std::isfinite(value))
             deposits_.push_back({cell, value});
     }
@@ -47,6 +53,10 @@ class PlaneCrossings final : public LightRayObserver {
 };
 
 }  // namespace
+
+LightTracingBounds scene_light_tracing_bounds(const detail::SceneData& scene) {
+    return sphere_around(scene.bounds_min, scene.bounds_max);
+}
 
 void trace_light_ray(const detail::SceneData& scene, const IntegratorSettings& settings,
                      const LightTracingBounds& bounds, Rng& rng, RayCounters& counters,
@@ -73,8 +83,10 @@ void trace_light_ray(const detail::SceneData& scene, const IntegratorSettings& s
         int depth;
         float reference;
     };
-    std::vector<Pending> pending{{ray, 0, max_component(ray.beta)}};
-    std::vector<PathState> splits;
+    // Per thread, reused: no allocation per ray.
+    thread_local std::vector<Pending> pending;
+    thread_local std::vector<PathState> splits;
+    pending.assign(1, {ray, 0, max_component(ray.beta)});
     while (!pending.empty()) {
         Pending p = pending.back();
         pending.pop_back();

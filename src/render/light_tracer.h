@@ -59,6 +59,9 @@ struct LightTracingBounds {
     float radius = 1.0f;
 };
 
+/// The sphere around the scene's geometry (what a camera can see lit).
+LightTracingBounds scene_light_tracing_bounds(const detail::SceneData& scene);
+
 /// What a sensor records of a light ray.
 class LightRayObserver {
   public:

@@ -78,7 +78,7 @@ void resolve(const detail::SceneData& scene, const RenderSettings& settings, Res
                     ? settings.threads
                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     check_range("threads", r.threads, 1, 4096);
-    check_range("light-lobe-splits", settings.light_lobe_splits, 1, 64);
+    check_range("light_lobe_splits", settings.light_lobe_splits, 1, 64);
     // Diffraction runs when some material asks for it and the caller did
     // not turn it off; the parameters are checked even when it does not.
     r.diffraction = resolve_diffraction(defaults.diffraction.overridden_by(settings.diffraction));
@@ -88,9 +88,8 @@ void resolve(const detail::SceneData& scene, const RenderSettings& settings, Res
 
 // Measures the sensor into the film with `threads` threads; false when stopped.
 bool measure(const detail::SceneData& scene, const IntegratorSettings& integrator,
-             const Sensor& sensor, LightPaths light_paths, int light_lobe_splits,
-             std::uint64_t seed, int spp, int threads, Film& film, RenderProgress& progress,
-             double& carried_light_paths) {
+             const Sensor& sensor, std::uint64_t seed, int spp, int threads, Film& film,
+             RenderProgress& progress, double& carried_light_paths) {
     // An arena of `threads` slots (the calling thread included) bounds this
     // render's parallelism. TBB caps its pool at the core count; more threads
     // than cores (oversubscription) were asked for explicitly, so lift the
@@ -110,25 +109,20 @@ bool measure(const detail::SceneData& scene, const IntegratorSettings& integrato
         film.set_all(cells);
         return true;
     }
-    // With light paths the camera's own paths leave theirs to them.
-    IntegratorSettings own = integrator;
-    own.light_paths = light_paths;
     const PixelEstimator estimate = [&](vec2 raster, Rng& rng, WorkCounters& c) {
-        return sensor.estimate(scene, own, raster, rng, c.rays, &c.diffraction);
+        return sensor.estimate(scene, integrator, raster, rng, c.rays, &c.diffraction);
     };
     bool finished = false;
     arena.execute([&] { finished = render_tiles(estimate, seed, spp, film, progress); });
-    if (!finished || light_paths == LightPaths::Off)
+    if (!finished || integrator.light_paths == LightPaths::Off)
         return finished;
     std::vector<double> pixels;
     const std::uint64_t rays = static_cast<std::uint64_t>(film.width()) *
                                static_cast<std::uint64_t>(film.height()) *
                                static_cast<std::uint64_t>(spp);
-    IntegratorSettings light = integrator;
-    light.light_lobe_splits = light_lobe_splits;
     arena.execute([&] {
-        pixels = trace_camera_light_paths(scene, light, *sensor.camera(), film.width(),
-                                          film.height(), light_paths, seed, rays, progress);
+        pixels = trace_camera_light_paths(scene, integrator, *sensor.camera(), film.width(),
+                                          film.height(), seed, rays, progress);
     });
     if (progress.stopped())
         return false;
@@ -169,6 +163,11 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
     integrator.russian_roulette_depth = settings.russian_roulette_depth;
     integrator.strategy = settings.strategy;
     integrator.connections = settings.connections;
+    // A camera's own paths leave the light paths' to them; only the light
+    // paths split at lobes (a light-traced plane does not).
+    integrator.light_paths = r.light_paths;
+    integrator.light_lobe_splits =
+        r.light_paths == LightPaths::Off ? 1 : settings.light_lobe_splits;
     static std::atomic<std::uint64_t> renders{0};
     integrator.render_id = ++renders;
     if (r.diffracting)
@@ -184,8 +183,8 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
                             r.light_paths == LightPaths::Off ? samples_total : 2 * samples_total);
     const auto t0 = std::chrono::steady_clock::now();
     double carried_light_paths = 0.0;
-    if (!measure(scene, integrator, *sensor, r.light_paths, settings.light_lobe_splits,
-                 settings.seed, r.spp, r.threads, film, progress, carried_light_paths))
+    if (!measure(scene, integrator, *sensor, settings.seed, r.spp, r.threads, film, progress,
+                 carried_light_paths))
         throw Cancelled();
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
