@@ -187,6 +187,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/support/gauss_legendre.cpp
       tests/unit/rng_test.cpp
       tests/unit/warp_test.cpp
+      tests/unit/targeted_exit_test.cpp
       tests/unit/shader_test.cpp
       tests/unit/ray_offset_test.cpp
       tests/unit/edge_adjacency_test.cpp

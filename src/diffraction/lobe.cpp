@@ -2,18 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "core/discrete_cdf.h"
+#include "core/rng.h"
 #include "diffraction/canonical_distribution.h"
 #include "diffraction/lobe_tables.h"
 
 namespace fsdiff::diffraction {
 
 namespace {
-
-double fract(double x) {
-    return x - std::floor(x);
-}
 
 // The length whose canonical pattern the proposal uses for a piece: that of
 // the geometric edge it was cut from (the pieces of one edge add up
@@ -251,46 +249,182 @@ LobeSample Lobe::sample(double u_select, glm::dvec2 u) const {
 // mostly on hidden edges needs more attempts than a lone solid.
 constexpr int kExitAttempts = 64;
 
-std::optional<glm::dvec3> Lobe::sample_exit_point(double u_select, glm::dvec2 u) const {
+std::optional<glm::dvec3> Lobe::exit_point_on(const EdgePiece& e, double along,
+                                              double u_push) const {
+    const double len = glm::length(e.e);
+    const glm::dvec2 m_hat(e.e.y / len, -e.e.x / len);
+    // The renderer rounds the point to float: the push must also
+    // exceed that rounding (16 float ulps of the largest coordinate), or
+    // a point just outside the outline could land back on the obstacle.
+    const glm::dvec2 on_edge = e.v + (along - 0.5) * e.e;
+    // The depth of the edge at that point (linear along it, slope g on its face).
+    const double z = e.z + (along - 0.5) * glm::dot(e.g, e.e);
+    const glm::dvec3 world =
+        glm::abs(aperture_.p + on_edge.x * aperture_.t + on_edge.y * aperture_.b + z * aperture_.d);
+    const double min_push = 16.0 * 0x1p-23 * (std::max({world.x, world.y, world.z}) + len);
+    const double push = std::max((0.01 + 0.24 * u_push) * len, min_push);
+    const glm::dvec2 q = on_edge + push * m_hat;
+    for (const ProjectedTriangle& t : aperture_.triangles)
+        if (inside_triangle(t, q))
+            return std::nullopt;
+    return aperture_.p + q.x * aperture_.t + q.y * aperture_.b + z * aperture_.d;
+}
+
+std::optional<glm::dvec3> Lobe::sample_exit_point(double u_select, glm::dvec2 u,
+                                                  int* attempts) const {
     if (exit_cdf_.empty())
         return std::nullopt;
 
+    // Redraws take fresh numbers from a stream seeded by u (deterministic),
+    // independent of the first: the accepted point then has the first
+    // attempt's density restricted to the uncovered points, and the mean
+    // of `attempts` is 1 / P(a first attempt is uncovered), which
+    // sample_exit_point_toward's users rely on.
+    const auto bits = [](double v) {
+        std::uint64_t b;
+        std::memcpy(&b, &v, sizeof b);
+        return b;
+    };
+    Rng redraw(mix64(bits(u_select)) ^ bits(u.x), bits(u.y));
+    double us = u_select;
+    glm::dvec2 uu = u;
     for (int attempt = 0; attempt < kExitAttempts; ++attempt) {
-        // Fresh numbers per attempt: the R2 sequence shifts u (deterministic).
-        const double us = fract(u_select + 0.6180339887498949 * attempt);
-        const glm::dvec2 uu(fract(u.x + 0.7548776662466927 * attempt),
-                            fract(u.y + 0.5698402909980532 * attempt));
+        if (attempt > 0) {
+            us = redraw.uniform_double();
+            uu = {redraw.uniform_double(), redraw.uniform_double()};
+        }
         const EdgePiece& e =
             aperture_.edges[find_cdf_bin(exit_cdf_.data(), exit_cdf_.size() - 1, us)];
         double s0 = 0, s1 = 0;
-        const glm::dvec2 a = e.v - 0.5 * e.e, b = e.v + 0.5 * e.e;
-        if (!clip_segment_to_disk(a, b, aperture_.footprint_radius, s0, s1))
+        if (!clip_segment_to_disk(e.v - 0.5 * e.e, e.v + 0.5 * e.e, aperture_.footprint_radius, s0,
+                                  s1))
             continue;
-        const double len = glm::length(e.e);
-        const glm::dvec2 m_hat(e.e.y / len, -e.e.x / len);
-        const double along = s0 + (s1 - s0) * uu.x;  // 0 at v - e/2, 1 at v + e/2
-        // The renderer rounds the point to float: the push must also
-        // exceed that rounding (16 float ulps of the largest coordinate), or
-        // a point just outside the outline could land back on the obstacle.
-        const glm::dvec2 on_edge = a + along * e.e;
-        // The depth of the edge at that point (linear along it, slope g on its face).
-        const double z = e.z + (along - 0.5) * glm::dot(e.g, e.e);
-        const glm::dvec3 world = glm::abs(aperture_.p + on_edge.x * aperture_.t +
-                                          on_edge.y * aperture_.b + z * aperture_.d);
-        const double min_push = 16.0 * 0x1p-23 * (std::max({world.x, world.y, world.z}) + len);
-        const double push = std::max((0.01 + 0.24 * uu.y) * len, min_push);
-        const glm::dvec2 q = on_edge + push * m_hat;
-        bool covered = false;
-        for (const ProjectedTriangle& t : aperture_.triangles)
-            if (inside_triangle(t, q)) {
-                covered = true;
-                break;
-            }
-        if (covered)
-            continue;
-        return aperture_.p + q.x * aperture_.t + q.y * aperture_.b + z * aperture_.d;
+        if (const auto point = exit_point_on(e, s0 + (s1 - s0) * uu.x, uu.y)) {
+            if (attempts)
+                *attempts = attempt + 1;
+            return point;
+        }
     }
     return std::nullopt;
+}
+
+namespace {
+
+// Where along a piece (`along`: 0 at v - e/2, 1 at v + e/2) the direction
+// to `target` lies on the beam's cone, as a truncated Cauchy on the piece's
+// part [s0, s1] inside the footprint; `mass` is the share of the untruncated
+// Cauchy on [s0, s1] (0: the uniform part only).
+struct PieceTarget {
+    double s0 = 0, s1 = 0, center = 0, gamma = 0, atan_lo = 0, atan_mass = 0;
+    double mass() const { return atan_mass * kInvPiD; }
+    double uniform_share() const { return atan_mass > 1e-12 ? kTargetedExitUniformShare : 1.0; }
+    double density(double along) const {  // per unit of along
+        double d = uniform_share() / (s1 - s0);
+        if (atan_mass > 1e-12) {
+            const double v = (along - center) / gamma;
+            d += (1.0 - uniform_share()) / (gamma * (1.0 + v * v) * atan_mass);
+        }
+        return d;
+    }
+};
+
+bool target_piece(const Aperture& ap, const EdgePiece& e, const glm::dvec3& target,
+                  PieceTarget& pt) {
+    if (!clip_segment_to_disk(e.v - 0.5 * e.e, e.v + 0.5 * e.e, ap.footprint_radius, pt.s0,
+                              pt.s1) ||
+        !(pt.s1 > pt.s0))
+        return false;
+    // The piece in world: from w0 (along = 0) by `edge` per unit of along.
+    const glm::dvec2 a = e.v - 0.5 * e.e;
+    const glm::dvec3 w0 = ap.p + a.x * ap.t + a.y * ap.b + (e.z - 0.5 * glm::dot(e.g, e.e)) * ap.d;
+    const glm::dvec3 edge = e.e.x * ap.t + e.e.y * ap.b + glm::dot(e.g, e.e) * ap.d;
+    const double edge_len = glm::length(edge);
+    const glm::dvec3 unit = edge / edge_len;
+    // The point of the line at distance z along it from w0 whose direction
+    // to the target makes the beam's angle with it, cos(beta) = d . u:
+    // (z_y - z) / rho_y = cot(beta) (z_y, rho_y: the target's coordinates).
+    const glm::dvec3 r = target - w0;
+    const double z_y = glm::dot(r, unit);
+    const double rho_y = glm::length(r - z_y * unit);
+    const double c = glm::dot(ap.d, unit);
+    const double sin2 = 1.0 - c * c;
+    pt.atan_mass = 0;
+    if (rho_y > 0.0 && sin2 > 1e-12) {
+        pt.center = (z_y - c * rho_y / std::sqrt(sin2)) / edge_len;
+        const double r_y = rho_y / std::sqrt(sin2);  // from the cone's point to the target
+        // The pattern's 1 / (2 k sigma) in omega . u, x 1.2 (a Gaussian's
+        // half width at half maximum), in along.
+        pt.gamma = 0.6 * r_y / (ap.k * ap.sigma * sin2) / edge_len;
+        if (pt.gamma > 0.0 && std::isfinite(pt.center) && std::isfinite(pt.gamma)) {
+            pt.atan_lo = std::atan((pt.s0 - pt.center) / pt.gamma);
+            pt.atan_mass = std::atan((pt.s1 - pt.center) / pt.gamma) - pt.atan_lo;
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
+std::optional<Lobe::TargetedExit> Lobe::sample_exit_point_toward(const glm::dvec3& target,
+                                                                 double u_select,
+                                                                 glm::dvec3 u) const {
+    if (exit_cdf_.empty())
+        return std::nullopt;
+    // Pieces: a share kTargetedExitUniformShare as the model's (P_j), the
+    // rest in proportion to P_j times the share of their Cauchy on them, so
+    // that a piece whose part in the footprint holds no point on its cone
+    // is seldom chosen, and no piece's weight exceeds 1 / that share (the
+    // lobe towards a direction is the sum of every piece's pattern: an exit
+    // on one piece can see the target on another's cone).
+    const std::size_t n = aperture_.edges.size();
+    const auto model = [&](std::size_t j) { return exit_cdf_[j + 1] - exit_cdf_[j]; };
+    const auto aimed = [&](std::size_t j, PieceTarget& pt) {
+        return model(j) > 0.0 && target_piece(aperture_, aperture_.edges[j], target, pt)
+                   ? model(j) * pt.mass()
+                   : 0.0;
+    };
+    PieceTarget pt;
+    double aimed_total = 0;
+    for (std::size_t j = 0; j < n; ++j)
+        aimed_total += aimed(j, pt);
+    const double share = aimed_total > 0.0 ? kTargetedExitUniformShare : 1.0;
+    const auto chance = [&](std::size_t j, PieceTarget& t) {
+        const double a = aimed(j, t);  // also fills t
+        return share * model(j) + (aimed_total > 0.0 ? (1.0 - share) * a / aimed_total : 0.0);
+    };
+    double acc = 0, p_chosen = 0;
+    std::size_t chosen = n;
+    for (std::size_t j = 0; j < n; ++j) {
+        p_chosen = chance(j, pt);
+        acc += p_chosen;
+        if (p_chosen > 0.0 && u_select < acc) {
+            chosen = j;
+            break;
+        }
+    }
+    if (chosen == n) {  // rounding: the last piece with a chance
+        for (std::size_t j = n; j-- > 0;)
+            if ((p_chosen = chance(j, pt)) > 0.0) {
+                chosen = j;
+                break;
+            }
+    }
+    if (chosen == n)
+        return std::nullopt;
+    // A piece with no part in the footprint: the model's attempt fails too.
+    if (!target_piece(aperture_, aperture_.edges[chosen], target, pt))
+        return std::nullopt;
+    const double along =
+        u.z < pt.uniform_share()
+            ? pt.s0 + (pt.s1 - pt.s0) * u.x
+            : std::clamp(pt.center + pt.gamma * std::tan(pt.atan_lo + u.x * pt.atan_mass), pt.s0,
+                         pt.s1);
+    const auto point = exit_point_on(aperture_.edges[chosen], along, u.y);
+    if (!point)
+        return std::nullopt;
+    const double ratio_piece = model(chosen) / p_chosen;
+    const double ratio_along = 1.0 / ((pt.s1 - pt.s0) * pt.density(along));
+    return TargetedExit{*point, ratio_piece * ratio_along};
 }
 
 glm::dvec3 Lobe::to_world(glm::dvec2 xi) const {

@@ -60,6 +60,9 @@ namespace fsdiff::diffraction {
 
 /// The share of a steep piece's draws that go to its specular component.
 constexpr double kSpecularShare = 0.5;
+/// The share of a targeted exit point's draws (sample_exit_point_toward)
+/// that choose the piece, and the point along it, as the model does.
+constexpr double kTargetedExitUniformShare = 0.25;
 
 struct LobeSettings {
     /// Probability of the uniform-disk component of the sampler.
@@ -101,7 +104,33 @@ class Lobe {
     /// (a concave corner) are redrawn (up to 64 times, with fresh numbers derived from u); empty if
     /// none is found or the lobe is empty. The returned point's projection is
     /// outside every projected triangle of the aperture.
-    std::optional<glm::dvec3> sample_exit_point(double u_select, glm::dvec2 u) const;
+    /// `attempts` (optional) receives the number of points drawn, the last
+    /// one returned.
+    std::optional<glm::dvec3> sample_exit_point(double u_select, glm::dvec2 u,
+                                                int* attempts = nullptr) const;
+
+    /// An exit point for connecting the lobe to the point `target` (world,
+    /// m; a point light, a camera): drawn like sample_exit_point's first
+    /// attempt, except along the piece, where a share
+    /// 1 - kTargetedExitUniformShare of the draws is a Cauchy around the
+    /// point from which the direction to `target` lies on the piece's
+    /// Keller cone (omega . u = d . u, u the piece's direction in world;
+    /// the lobe's pattern along an edge is about 1 / (2 k sigma) wide in
+    /// omega . u, so it is found by a uniform point only one time in
+    /// k sigma sin^2(beta) L / r or so). `weight` is the model's density
+    /// along the piece over this one's, so that for any f,
+    /// E[weight f(point)] = E[f(p) 1(p not covered)] with p the first
+    /// attempt of sample_exit_point; empty when the point is covered (a
+    /// concave corner) or the piece has no part in the footprint. Times the
+    /// attempts that sample_exit_point took for the lobe's own exit point
+    /// (whose mean is 1 / P(a first attempt is not covered)), it has the
+    /// model's mean for f; docs/ALGORITHM.md section 5.
+    struct TargetedExit {
+        glm::dvec3 point{0.0};
+        double weight = 0;
+    };
+    std::optional<TargetedExit> sample_exit_point_toward(const glm::dvec3& target, double u_select,
+                                                         glm::dvec3 u) const;
 
     /// World direction for lobe direction xi (|xi| < 1), and back.
     glm::dvec3 to_world(glm::dvec2 xi) const;
@@ -123,6 +152,9 @@ class Lobe {
         double det = 0;                    ///< |det J|
     };
     double mixture_pdf(glm::dvec2 xi) const;
+    /// The exit point at `along` (0 at v - e/2, 1 at v + e/2) of piece e,
+    /// pushed outward by u_push's share; empty if its projection is covered.
+    std::optional<glm::dvec3> exit_point_on(const EdgePiece& e, double along, double u_push) const;
     /// The density of piece j's canonical draw at xi' (its zeta frame).
     double piece_pdf(std::size_t j, glm::dvec2 xi_shifted) const;
 

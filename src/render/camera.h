@@ -7,6 +7,8 @@
 // right, y down, one unit per pixel.
 #pragma once
 
+#include <optional>
+
 #include <string>
 
 #include "core/math.h"
@@ -57,6 +59,11 @@ class Camera {
     /// The connection of world point `x` to the camera; false when x lies
     /// outside the image or nearer than znear along the view axis.
     bool connect(const vec3& x, CameraConnection& out) const;
+    /// The pinhole of a perspective camera (world, m), where every
+    /// connection's direction points; empty for an orthographic camera.
+    std::optional<vec3> pinhole() const {
+        return desc_.orthographic ? std::nullopt : std::optional<vec3>(origin_);
+    }
 
   private:
     CameraDesc desc_;

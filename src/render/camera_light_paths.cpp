@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "geometry/ray_offset.h"
+#include "render/diffraction_vertex.h"
 #include "render/interaction.h"
 #include "render/light_tracer.h"
 #include "render/scatter.h"
@@ -17,12 +18,14 @@ namespace {
 class CameraConnections final : public LightRayObserver, public VertexLighting {
   public:
     CameraConnections(const detail::SceneData& scene, const Camera& camera, int width, int height,
-                      LightPaths mode, RayCounters& counters, std::vector<LightDeposit>& deposits)
+                      LightPaths mode, Rng& rng, RayCounters& counters,
+                      std::vector<LightDeposit>& deposits)
         : scene_(scene),
           camera_(camera),
           width_(width),
           height_(height),
           mode_(mode),
+          rng_(rng),
           counters_(counters),
           deposits_(deposits) {}
 
@@ -30,10 +33,21 @@ class CameraConnections final : public LightRayObserver, public VertexLighting {
     VertexLighting* lighting() override { return this; }
 
     // A lobe seen directly: the camera's own paths count it (Diffracted).
-    void at_lobe_exit(const diffraction::Lobe& lobe, const vec3& x, double scale,
+    void at_lobe_exit(const diffraction::Lobe& lobe, const LobeExit& exit, double scale,
                       const PathState& path) override {
         if (mode_ != LightPaths::All)
             return;
+        // A pinhole gets an exit point aimed at it (as a point light does,
+        // render/integrator.cpp).
+        vec3 x = exit.point;
+        float factor = 1.0f;
+        if (const auto eye = camera_.pinhole()) {
+            const TargetedExit t = targeted_exit(lobe, exit.attempts, *eye, rng_);
+            x = t.point;
+            factor = t.factor;
+            if (!(factor > 0.0f))
+                return;
+        }
         CameraConnection c;
         if (!camera_.connect(x, c))
             return;
@@ -41,7 +55,7 @@ class CameraConnections final : public LightRayObserver, public VertexLighting {
         const double cos_o = glm::dot(w, lobe.aperture().d);
         if (!(cos_o > 0.0))
             return;
-        const double g = lobe.eval(lobe.to_xi(w)) * cos_o * scale;
+        const double g = lobe.eval(lobe.to_xi(w)) * cos_o * scale * static_cast<double>(factor);
         add(path.beta * static_cast<float>(g), x, c);
     }
 
@@ -80,6 +94,7 @@ class CameraConnections final : public LightRayObserver, public VertexLighting {
     const Camera& camera_;
     int width_, height_;
     LightPaths mode_;
+    Rng& rng_;
     RayCounters& counters_;
     std::vector<LightDeposit>& deposits_;
 };
@@ -98,7 +113,7 @@ std::vector<double> trace_camera_light_paths(const detail::SceneData& scene,
     return reduce_light_rays(
         seed, kLightPathStream, rays, size, progress,
         [&](Rng& rng, WorkCounters& counters, std::vector<LightDeposit>& deposits) {
-            CameraConnections connections(scene, camera, width, height, settings.light_paths,
+            CameraConnections connections(scene, camera, width, height, settings.light_paths, rng,
                                           counters.rays, deposits);
             trace_light_ray(scene, settings, bounds, rng, counters.rays, &counters.diffraction,
                             connections);

@@ -134,6 +134,16 @@ double choose_lobe(const FootprintQuery& query, const DiffractionConfig& config,
     return 0.0;
 }
 
+TargetedExit targeted_exit(const diffraction::Lobe& lobe, int exit_attempts, const vec3& target,
+                           Rng& rng) {
+    const double u_select = rng.uniform_double();
+    const glm::dvec3 u(rng.uniform_double(), rng.uniform_double(), rng.uniform_double());
+    const auto exit = lobe.sample_exit_point_toward(glm::dvec3(target), u_select, u);
+    if (!exit)
+        return {};
+    return {vec3(exit->point), static_cast<float>(exit->weight * exit_attempts)};
+}
+
 bool sample_lobe_direction(const diffraction::Lobe& lobe, double scale, Rng& rng,
                            LobeContinuation& out) {
     const double u_select = static_cast<double>(rng.uniform());

@@ -82,6 +82,19 @@ double choose_lobe(const FootprintQuery& query, const DiffractionConfig& config,
                    const vec3& d, int diffractions, bool surface_only, diffraction::Lobe& lobe,
                    Spectrum& beta, Rng& rng, DiffractionCounters& counters);
 
+/// Where a connection of a lobe to the point `target` (a point light, a
+/// pinhole camera; world, m) leaves from, and the factor on its value:
+/// lobe.sample_exit_point_toward's point, its weight times the attempts
+/// the lobe's own exit point took (docs/ALGORITHM.md section 5, "Exit
+/// points for connections"). factor 0: the connection carries nothing.
+/// Uses four random numbers.
+struct TargetedExit {
+    vec3 point{0.0f};
+    float factor = 0;
+};
+TargetedExit targeted_exit(const diffraction::Lobe& lobe, int exit_attempts, const vec3& target,
+                           Rng& rng);
+
 /// A lobe sample from `exit` (a point from lobe.sample_exit_point): the new
 /// direction, the factor for the throughput (weight / P, `scale` = 1 / P)
 /// and the sample's density per unit solid angle (for MIS); false if the

@@ -23,24 +23,39 @@ struct VertexResponse {
     float pdf = 0.0f;
 };
 
-/// `ref`: the point lights are sampled from; `origin(wi)`: the shadow ray's
-/// start for direction wi; `respond(wi)`: the vertex's response. The
-/// response is asked before the shadow ray is traced, which is skipped
-/// when it is zero. Consumes three random numbers (light, point on it).
-template <typename Origin, typename Respond>
-Spectrum sample_direct_light(const detail::SceneData& scene, Strategy strategy, const vec3& ref,
-                             Origin&& origin, Respond&& respond, Rng& rng, RayCounters& counters) {
+/// Where a vertex's next-event estimation for a chosen light starts (the
+/// point lights are sampled from, and the shadow rays') and a factor on
+/// its contribution (0: none).
+struct LightingPoint {
+    vec3 ref{0.0f};
+    float factor = 1.0f;
+};
+
+/// `place(light)`: the LightingPoint for the chosen light (it may use
+/// random numbers: a lobe's exit point aimed at a point light,
+/// render/integrator.cpp); `origin(ref, wi)`: the shadow ray's start for
+/// direction wi from that point; `respond(ref, wi)`: the vertex's response
+/// there. The response is asked before the shadow ray is traced, which is
+/// skipped when it is zero. Consumes three random numbers (light, point on
+/// it) besides place's.
+template <typename Place, typename Origin, typename Respond>
+Spectrum sample_direct_light_placed(const detail::SceneData& scene, Strategy strategy,
+                                    Place&& place, Origin&& origin, Respond&& respond, Rng& rng,
+                                    RayCounters& counters) {
     const std::size_t index = scene.light_sampler.sample(rng.uniform());
     const float pmf = scene.light_sampler.pmf(index);
+    const LightingPoint at = place(*scene.lights[index]);
     const vec2 u(rng.uniform(), rng.uniform());
-    const LightSample ls = scene.lights[index]->sample(ref, u);
+    if (!(at.factor > 0.0f))
+        return Spectrum(0.0f);
+    const LightSample ls = scene.lights[index]->sample(at.ref, u);
     if (!(ls.pdf > 0.0f) || is_black(ls.li))
         return Spectrum(0.0f);
-    const VertexResponse r = respond(ls.wi);
+    const VertexResponse r = respond(at.ref, ls.wi);
     if (is_black(r.f))
         return Spectrum(0.0f);
 
-    const vec3 o = origin(ls.wi);
+    const vec3 o = origin(at.ref, ls.wi);
     ++counters.shadow;
     // The target is already offset off the light, so t in [0, 1) of the
     // unnormalised direction covers exactly the open segment.
@@ -53,7 +68,23 @@ Spectrum sample_direct_light(const detail::SceneData& scene, Strategy strategy, 
     float weight = 1.0f;
     if (!ls.delta && strategy == Strategy::Mis)
         weight = power_heuristic(light_pdf, r.pdf);
-    return r.f * ls.li * (weight / light_pdf);
+    return r.f * ls.li * (at.factor * weight / light_pdf);
+}
+
+/// `ref`: the point lights are sampled from; `origin(wi)`: the shadow ray's
+/// start for direction wi; `respond(wi)`: the vertex's response. The
+/// response is asked before the shadow ray is traced, which is skipped
+/// when it is zero. Consumes three random numbers (light, point on it).
+template <typename Origin, typename Respond>
+Spectrum sample_direct_light(const detail::SceneData& scene, Strategy strategy, const vec3& ref,
+                             Origin&& origin, Respond&& respond, Rng& rng, RayCounters& counters) {
+    return sample_direct_light_placed(
+        scene, strategy,
+        [&](const Light&) {
+            return LightingPoint{ref, 1.0f};
+        },
+        [&](const vec3&, const vec3& wi) { return origin(wi); },
+        [&](const vec3&, const vec3& wi) { return respond(wi); }, rng, counters);
 }
 
 }  // namespace fsdiff

@@ -12,21 +12,85 @@ namespace {
 
 using glm::dvec3;
 
+// A Cauchy density of scale gamma around c, truncated to [lo, hi].
+struct TruncatedCauchy {
+    double c = 0, gamma = 1, cdf_lo = 0, mass = 0, lo = 0, hi = 0;
+    bool init(double center, double scale, double low, double high) {
+        c = center;
+        gamma = scale;
+        lo = low;
+        hi = high;
+        cdf_lo = std::atan((lo - c) / gamma);
+        mass = std::atan((hi - c) / gamma) - cdf_lo;  // pi times the probability of [lo, hi]
+        return mass > 1e-9;
+    }
+    double sample(double u) const {
+        return std::clamp(c + gamma * std::tan(cdf_lo + u * mass), lo, hi);
+    }
+    double pdf(double x) const {
+        if (!(x >= lo && x <= hi))
+            return 0.0;
+        const double v = (x - c) / gamma;
+        return 1.0 / (gamma * (1.0 + v * v) * mass);
+    }
+};
+
 // One entry's proposal at a point x: the face's frame, the truncated
-// Cauchy along the edge and the truncated exponential into the face.
+// Cauchy along the edge and the truncated exponential into the face; and
+// the forward component, directions around `forward`.
 struct Placement {
     dvec3 a, u, n, m, e;  // e: the stationary point
     double length = 0;
     double t_star = 0;
-    double gamma[2] = {0, 0}, cdf_lo[2] = {0, 0}, cdf_mass[2] = {0, 0};  // narrow, wide
-    double foreshortening = 1;                                           // h_perp / h
+    TruncatedCauchy along[2];   // t: narrow, wide
+    double foreshortening = 1;  // h_perp / h
     double h_scale = 0, h_mass = 0, h_max = 0;
     double r_xe = 0, r_ey = 0, sin_beta = 0, deflection = 0;
     bool at_infinity = false;
+    // The forward component (share forward_share of the entry's draws): a
+    // direction forward + xi_par f_par + xi_perp f_perp, normalised.
+    double forward_share = 0;
+    dvec3 forward{0.0}, f_par{0.0}, f_perp{0.0};
+    TruncatedCauchy xi_par, xi_perp;
 };
 
-bool place(const DiffractingEdge& edge, int face, const LightAnchor& light, const dvec3& x,
+// The forward component. A beam from x travelling nearly as the light does
+// past the edge (along forward = the direction from e to the light) hits
+// the face about b* = r_xe sin(deflection) from the edge, and the lobe there
+// sends its near-forward part, ~ 1 / xi^2 outside the 0th-order mask,
+// towards the light: where b* is within R_f (cells near the shadow
+// boundary) that part is most of the light (measured: 16x the Keller
+// point's beside radio_building's side wall), and the Keller-point draws
+// reach it once in thousands. Across the edge xi_perp is a Cauchy of scale
+// 1 / (k sigma) (about the beam's angular width, wider than the mask),
+// truncated to |xi_perp| <= 2 R_f / r_xe; along it xi_par one of the cone's
+// width, hypot(1 / (2 k sigma sin(beta)), exit_term) (exit_term = sigma /
+// r_ey for a light at a point: its exit points are aimed, render/
+// integrator.cpp).
+void place_forward(Placement& p, const ConnectionBeam& beam, const dvec3& forward,
+                   double exit_term) {
+    p.forward_share = 0.0;
+    const double b_star = p.r_xe * std::sin(p.deflection);
+    if (!(b_star < beam.footprint_radius))
+        return;
+    p.forward = forward;
+    const dvec3 par = p.u - glm::dot(p.u, forward) * forward;
+    const double len = glm::length(par);
+    if (!(len > 1e-6))
+        return;
+    p.f_par = par / len;
+    p.f_perp = glm::cross(forward, p.f_par);
+    const double kappa = beam.k * beam.sigma;
+    const double max_perp = 2.0 * beam.footprint_radius / p.r_xe;
+    const double scale_par = std::hypot(0.5 / (kappa * p.sin_beta), exit_term);
+    if (p.xi_perp.init(0.0, 1.0 / kappa, -max_perp, max_perp) &&
+        p.xi_par.init(0.0, scale_par, -0.5, 0.5))
+        p.forward_share = kConnectionForwardShare;
+}
+
+bool place(const DiffractingEdge& edge, int face, const Light& source, const dvec3& x,
            const ConnectionBeam& beam, Placement& p) {
+    const LightAnchor light = source.anchor();
     p.a = edge.a;
     p.u = edge.u;
     p.n = edge.face[face].n;
@@ -69,22 +133,24 @@ bool place(const DiffractingEdge& edge, int face, const LightAnchor& light, cons
     }
     p.deflection = std::acos(std::clamp(glm::dot(from_light, to_x), -1.0, 1.0));
     const double dt = along / (beam.k * beam.sigma * p.sin_beta * p.sin_beta);
-    p.gamma[0] = std::max(0.5 * dt, 1e-9 * (p.length + 1.0));
-    p.gamma[1] = kConnectionWideScale * p.gamma[0];
-    for (int c = 0; c < 2; ++c) {
-        const auto cauchy_cdf = [&](double t) {
-            return std::atan((t - p.t_star) / p.gamma[c]) * kInvPiD + 0.5;
-        };
-        p.cdf_lo[c] = cauchy_cdf(0.0);
-        p.cdf_mass[c] = cauchy_cdf(p.length) - p.cdf_lo[c];
-        if (!(p.cdf_mass[c] > 1e-9))
-            return false;
-    }
+    // A light at a point gets lobe exit points aimed at it (render/
+    // integrator.cpp), found wherever the beam's footprint on the edge
+    // (about sigma / sin(beta) along it) holds a point whose direction to
+    // the light lies on the beam's cone: the beams that can reach it are
+    // those within sigma r_xe / (sin(beta) (r_xe + r_ey)) of t*.
+    const double exit_spread = source.is_delta() && !light.at_infinity
+                                   ? 2.0 * beam.sigma * p.r_xe / (p.sin_beta * (p.r_xe + p.r_ey))
+                                   : 0.0;
+    const double gamma = std::max(0.5 * std::hypot(dt, exit_spread), 1e-9 * (p.length + 1.0));
+    if (!p.along[0].init(p.t_star, gamma, 0.0, p.length) ||
+        !p.along[1].init(p.t_star, kConnectionWideScale * gamma, 0.0, p.length))
+        return false;
     const double md = glm::dot(p.m, -to_x);
-    p.foreshortening = std::max(std::sqrt(std::max(0.0, 1.0 - md * md)), 0.5);
-    p.h_scale = kConnectionDepthSigmas * beam.sigma;
+    p.foreshortening = std::max(std::sqrt(std::max(0.0, 1.0 - md * md)), 0.05);
+    p.h_scale = kConnectionDepthSigmas * beam.sigma / p.foreshortening;
     p.h_max = beam.footprint_radius / p.foreshortening;
     p.h_mass = -std::expm1(-p.h_max / p.h_scale);
+    place_forward(p, beam, -from_light, light.at_infinity ? 0.0 : beam.sigma / p.r_ey);
     return true;
 }
 
@@ -92,17 +158,14 @@ bool place(const DiffractingEdge& edge, int face, const LightAnchor& light, cons
 double area_density(const Placement& p, double t, double h) {
     if (!(t >= 0.0 && t <= p.length && h >= 0.0 && h <= p.h_max))
         return 0.0;
-    double pdf_t = 0;
-    for (int c = 0; c < 2; ++c) {
-        const double s = (t - p.t_star) / p.gamma[c];
-        pdf_t += 0.5 * kInvPiD / (p.gamma[c] * (1.0 + s * s)) / p.cdf_mass[c];
-    }
+    const double pdf_t = 0.5 * (p.along[0].pdf(t) + p.along[1].pdf(t));
     const double pdf_h = std::exp(-h / p.h_scale) / (p.h_scale * p.h_mass);
     return pdf_t * pdf_h;
 }
 
-// Solid-angle density at x of direction w (unit) under one placement.
-double direction_density(const Placement& p, const dvec3& x, const dvec3& w) {
+// Solid-angle density at x of direction w (unit) under the Keller-point
+// component of one placement.
+double keller_density(const Placement& p, const dvec3& x, const dvec3& w) {
     const double cos_q = glm::dot(p.n, w);
     if (!(std::abs(cos_q) > 1e-12))
         return 0.0;
@@ -112,6 +175,26 @@ double direction_density(const Placement& p, const dvec3& x, const dvec3& w) {
     const dvec3 q = x + s * w - p.a;
     const double density = area_density(p, glm::dot(q, p.u), glm::dot(q, p.m));
     return density > 0.0 ? density * s * s / std::abs(cos_q) : 0.0;
+}
+
+// Solid-angle density of the forward component: the tangent-plane density
+// times |v|^3 (v = w / (w . forward), d omega = d^2 xi / |v|^3).
+double forward_density(const Placement& p, const dvec3& w) {
+    const double c = glm::dot(w, p.forward);
+    if (!(c > 0.0))
+        return 0.0;
+    const dvec3 v = w / c;
+    const double density =
+        p.xi_par.pdf(glm::dot(v, p.f_par)) * p.xi_perp.pdf(glm::dot(v, p.f_perp));
+    return density > 0.0 ? density / (c * c * c) : 0.0;
+}
+
+// Solid-angle density at x of direction w (unit) under one placement.
+double direction_density(const Placement& p, const dvec3& x, const dvec3& w) {
+    double density = (1.0 - p.forward_share) * keller_density(p, x, w);
+    if (p.forward_share > 0.0)
+        density += p.forward_share * forward_density(p, w);
+    return density;
 }
 
 // The face of `edge` that is a silhouette seen from x: the one x is in
@@ -154,7 +237,8 @@ void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBea
         const float pmf = scene.light_sampler.pmf(l);
         if (!(pmf > 0.0f))
             continue;
-        const LightAnchor anchor = scene.lights[l]->anchor();
+        const Light& light = *scene.lights[l];
+        const LightAnchor anchor = light.anchor();
         // A cell that sees the light gets its diffracted light beside the
         // direct light, found well enough by its own directions: no entries
         // (and no cost per sample) for it.
@@ -171,7 +255,7 @@ void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBea
             const DiffractingEdge& edge = scene.diffracting_edges[j];
             const int face = silhouette_face(edge, x);
             Placement p;
-            if (face < 0 || !place(edge, face, anchor, x, beam, p) || p.cdf_mass[0] < 0.05)
+            if (face < 0 || !place(edge, face, light, x, beam, p) || p.along[0].mass < 0.05 * kPiD)
                 continue;
             const vec3 q = off_edge(edge, p, beam);
             counters.shadow += 2;
@@ -220,23 +304,32 @@ void EdgeConnection::set_point(const detail::SceneData& scene, const vec3& x) {
     placed_.resize(entries_.size());
     for (std::size_t i = 0; i < entries_.size(); ++i) {
         const Entry& e = entries_[i];
-        placed_[i].valid = place(scene.diffracting_edges[e.edge], e.face,
-                                 scene.lights[e.light]->anchor(), point_, beam_, placed_[i].p);
+        placed_[i].valid = place(scene.diffracting_edges[e.edge], e.face, *scene.lights[e.light],
+                                 point_, beam_, placed_[i].p);
     }
 }
 
 bool EdgeConnection::sample(double u_entry, glm::dvec2 u, vec3& w, float& pdf) const {
     if (entries_.empty())
         return false;
-    const Placed& placed = placed_[find_cdf_bin(cdf_.data(), entries_.size(), u_entry)];
+    const std::size_t i = find_cdf_bin(cdf_.data(), entries_.size(), u_entry);
+    const Placed& placed = placed_[i];
+    // u_entry's place within the entry's bin: the choice of component.
+    const double u_component =
+        std::clamp((u_entry - cdf_[i]) / std::max(cdf_[i + 1] - cdf_[i], 1e-300), 0.0, 1.0);
     if (!placed.valid)
         return false;
     const Placement& p = placed.p;
+    if (p.forward_share > 0.0 && u_component < p.forward_share) {
+        const dvec3 v =
+            p.forward + p.xi_par.sample(u.x) * p.f_par + p.xi_perp.sample(u.y) * p.f_perp;
+        w = vec3(glm::normalize(v));
+        pdf = this->pdf(w);
+        return pdf > 0.0f;
+    }
     const int c = u.x < 0.5 ? 0 : 1;  // the narrow or the wide Cauchy, 1/2 each
     const double uc = c == 0 ? 2.0 * u.x : 2.0 * u.x - 1.0;
-    const double t = std::clamp(
-        p.t_star + p.gamma[c] * std::tan(kPiD * (p.cdf_lo[c] + uc * p.cdf_mass[c] - 0.5)), 0.0,
-        p.length);
+    const double t = p.along[c].sample(uc);
     const double h = -p.h_scale * std::log1p(-u.y * p.h_mass);
     const dvec3 to = p.a + t * p.u + h * p.m - point_;
     const double len = glm::length(to);

@@ -13,17 +13,33 @@
 // cos(beta) = l . u). Along the edge the lobe of a beam of width sigma is
 // about 1 / (k sigma) wide in direction cosines, which is
 //   dt = r_xe r_ey / ((r_xe + r_ey) k sigma sin^2(beta))
-// along the edge (r_ey -> infinity for a directional light). The proposal
-// draws t from a Cauchy density centred on t* with scale dt / 2 (half the
-// time; else kConnectionWideScale times wider), truncated to the edge, and
-// a distance h from the edge into the face x sees (measured in the face),
-// exponential with scale kConnectionDepthSigmas sigma, truncated to
-// h <= R_f / f with f = max(sqrt(1 - (m . d*)^2), 1/2) (d* the direction
-// from x to the stationary point: h f is about the distance across the
-// beam, and beyond R_f there is no lobe). The point q = a + t u + h m on
-// the face's plane gives the direction w = (q - x) / |q - x|; its density
-// per unit solid angle at x is
+// along the edge (r_ey -> infinity for a directional light). For a light at
+// a point, whose lobe exit points are aimed at it (render/integrator.cpp),
+// the beams that reach it are wider along the edge: any beam whose
+// footprint on the edge (sigma / sin(beta) long) holds a point from which
+// the light lies on the beam's cone, w_exit = 2 sigma r_xe / (sin(beta)
+// (r_xe + r_ey)) around t*. The proposal draws t from a Cauchy density
+// centred on t* with scale hypot(dt, w_exit) / 2 (half the time; else
+// kConnectionWideScale times wider), truncated to the edge, and a distance
+// h from the edge into the face x sees (measured in the face), exponential
+// with scale kConnectionDepthSigmas sigma / f, truncated to h <= R_f / f,
+// f = max(sqrt(1 - (m . d*)^2), 0.05) (d* the direction from x to the
+// stationary point: h f is the beam's distance from the edge, so on a face
+// seen at grazing incidence the whole of its width within R_f of the edge
+// is reached). The point q = a + t u + h m on the face's plane gives the
+// direction w = (q - x) / |q - x|; its density per unit solid angle at x is
 //   pdf_w = pdf_t pdf_h |q - x|^2 / |n . w|.
+// Forward component. Where a beam from x travelling as the light does past
+// the edge (along f0 = the direction from the stationary point to the
+// light) still meets the face within R_f of the edge (b* = r_xe
+// sin(deflection) < R_f: cells near the shadow boundary), the lobe there
+// sends its near-forward part towards the light, and that part (~ 1 / xi^2
+// outside the 0th-order mask) outweighs the stationary point's. Half of
+// such an entry's draws are then directions f0 + xi_par e_par + xi_perp
+// e_perp (normalised; e_par the edge direction across f0): xi_perp a
+// Cauchy of scale 1 / (k sigma) truncated to 2 R_f / r_xe, xi_par one of
+// the cone's width; the density is the tangent plane's over cos^3 of the
+// angle to f0 (edge_connection.cpp, place_forward).
 // The proposal is this over (light, edge) entries chosen with fixed
 // probabilities, so its density can be evaluated for any direction: the
 // ray x + s w crosses each entry's face plane at one q.
@@ -60,12 +76,16 @@
 
 namespace fsdiff {
 
-/// Scale of the proposal's distance from the edge, in beam sigmas.
-constexpr double kConnectionDepthSigmas = 0.3;
+/// Scale of the proposal's distance from the edge, in beam sigmas across
+/// the beam (in the face: divided by the foreshortening f).
+constexpr double kConnectionDepthSigmas = 1.0;
 /// The proposal along the edge is a mixture, 1/2 each, of Cauchy densities
 /// of scale dt / 2 and this many times wider (defensive: the lobe's
 /// along-edge profile is only estimated).
 constexpr double kConnectionWideScale = 10.0;
+/// The share of an entry's draws that go to its forward component (where
+/// it has one, edge_connection.cpp place_forward).
+constexpr double kConnectionForwardShare = 0.5;
 /// delta0 of the entries' weights, rad.
 constexpr double kConnectionDeflectionFloor = 0.05;
 

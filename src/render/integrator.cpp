@@ -20,12 +20,22 @@ class PathLighting final : public VertexLighting {
 
     // g per unit solid angle is g_xi cos(theta_o); the lobe's own density
     // per unit solid angle is pdf_xi cos(theta_o) (lobe.h).
-    void at_lobe_exit(const diffraction::Lobe& lobe, const vec3& x, double scale,
+    void at_lobe_exit(const diffraction::Lobe& lobe, const LobeExit& exit, double scale,
                       const PathState& path) override {
         if (!enabled())
             return;
         const glm::dvec3 axis = lobe.aperture().d;
-        const auto respond = [&](const vec3& wi) {
+        // A light at a point gets an exit point aimed at it (the lobe's
+        // pattern along an edge is narrower than the spread of its exit
+        // points: docs/ALGORITHM.md section 5); the others the path's own.
+        const auto place = [&](const Light& light) {
+            const LightAnchor anchor = light.anchor();
+            if (!light.is_delta() || anchor.at_infinity)
+                return LightingPoint{exit.point, 1.0f};
+            const TargetedExit t = targeted_exit(lobe, exit.attempts, anchor.position, rng_);
+            return LightingPoint{t.point, t.factor};
+        };
+        const auto respond = [&](const vec3&, const vec3& wi) {
             const glm::dvec3 w(wi);
             const double cos_o = glm::dot(w, axis);
             if (!(cos_o > 0.0))
@@ -34,9 +44,10 @@ class PathLighting final : public VertexLighting {
             return VertexResponse{Spectrum(static_cast<float>(lobe.eval(xi) * cos_o * scale)),
                                   static_cast<float>(lobe.pdf(xi) * cos_o)};
         };
-        radiance_ += path.beta * sample_direct_light(
-                                     scene_, settings_.strategy, x, [&](const vec3&) { return x; },
-                                     respond, rng_, counters_);
+        radiance_ += path.beta * sample_direct_light_placed(
+                                     scene_, settings_.strategy, place,
+                                     [&](const vec3& ref, const vec3&) { return ref; }, respond,
+                                     rng_, counters_);
     }
 
     void at_surface(const Interaction& it, const vec3& wo_local, const PathState& path) override {

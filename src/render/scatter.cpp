@@ -17,14 +17,16 @@ bool scatter_through_lobe(const diffraction::Lobe& lobe, double scale, int direc
                           PathState& path, Rng& rng, DiffractionCounters& dc,
                           VertexLighting* lighting, std::vector<PathState>* splits) {
     const auto t0 = std::chrono::steady_clock::now();
-    const auto exit = lobe.sample_exit_point(rng.uniform(), {rng.uniform(), rng.uniform()});
+    int attempts = 1;
+    const auto exit =
+        lobe.sample_exit_point(rng.uniform(), {rng.uniform(), rng.uniform()}, &attempts);
     if (!exit) {
         ++dc.no_exit;
         return false;
     }
     const vec3 x(*exit);
     if (lighting)
-        lighting->at_lobe_exit(lobe, x, scale, path);
+        lighting->at_lobe_exit(lobe, LobeExit{x, attempts}, scale, path);
     const PathState arriving = path;
     bool any = false;
     for (int i = 0; i < directions; ++i) {

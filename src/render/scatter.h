@@ -50,12 +50,19 @@ struct PathState {
     bool surface_only = false;
 };
 
+/// A lobe's exit point (diffraction::Lobe::sample_exit_point) and the
+/// points it drew to find it (for targeted_exit, diffraction_vertex.h).
+struct LobeExit {
+    vec3 point{0.0f};  ///< world, m
+    int attempts = 1;
+};
+
 /// Next-event estimation at the vertex scatter() is at; each function adds
 /// its estimate itself (times path.beta) and may use random numbers.
 class VertexLighting {
   public:
-    /// At a lobe's exit point x: `scale` = 1 / P(lobe chosen).
-    virtual void at_lobe_exit(const diffraction::Lobe& lobe, const vec3& x, double scale,
+    /// At a lobe's exit point: `scale` = 1 / P(lobe chosen).
+    virtual void at_lobe_exit(const diffraction::Lobe& lobe, const LobeExit& exit, double scale,
                               const PathState& path) = 0;
     /// At a surface: wo_local is -path.d in the shading frame of `it`.
     virtual void at_surface(const Interaction& it, const vec3& wo_local, const PathState& path) = 0;

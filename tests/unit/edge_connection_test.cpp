@@ -94,7 +94,11 @@ TEST_CASE("edge connections: sample() draws directions with density pdf()",
     // and a cell whose sliver of support falls between all quadrature nodes
     // reads as 0 while samples land there.)
     const auto scene = building();
-    const vec3 points[] = {vec3(-30, 1.5f, 0), vec3(30, 1.5f, -2), vec3(-25, 3, 2)};
+    // Lit points (their entries kept), and one in the shadow 2.3 m from its
+    // boundary, where the front-left edge's entry has a forward component
+    // (b* = r_xe sin(deflection) ~ 2.3 m < R_f = 3 m).
+    const vec3 points[] = {vec3(-30, 1.5f, 0), vec3(30, 1.5f, -2), vec3(-25, 3, 2),
+                           vec3(-14, 1.5f, 17)};
     for (const vec3& x : points) {
         RayCounters rays;
         EdgeConnection c;
