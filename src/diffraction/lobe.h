@@ -111,14 +111,16 @@ class Lobe {
 
     /// An exit point for connecting the lobe to the point `target` (world,
     /// m; a point light, a camera): drawn like sample_exit_point's first
-    /// attempt, except along the piece, where a share
-    /// 1 - kTargetedExitUniformShare of the draws is a Cauchy around the
-    /// point from which the direction to `target` lies on the piece's
-    /// Keller cone (omega . u = d . u, u the piece's direction in world;
-    /// the lobe's pattern along an edge is about 1 / (2 k sigma) wide in
-    /// omega . u, so it is found by a uniform point only one time in
-    /// k sigma sin^2(beta) L / r or so). `weight` is the model's density
-    /// along the piece over this one's, so that for any f,
+    /// attempt (push, coverage), except that a share
+    /// 1 - kTargetedExitUniformShare of the piece choices favours the pieces
+    /// whose part in the footprint holds the point from which the direction
+    /// to `target` lies on the piece's Keller cone (omega . u = d . u, u the
+    /// piece's direction in world), and the same share of the points along
+    /// the piece is a Cauchy around that point (the lobe's pattern along an
+    /// edge is about 1 / (2 k sigma) wide in omega . u, so a uniform point
+    /// finds it only one time in k sigma sin^2(beta) L / r or so).
+    /// `weight` is the model's density (piece and point along it) over this
+    /// one's, at most 16, so that for any f,
     /// E[weight f(point)] = E[f(p) 1(p not covered)] with p the first
     /// attempt of sample_exit_point; empty when the point is covered (a
     /// concave corner) or the piece has no part in the footprint. Times the

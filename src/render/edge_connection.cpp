@@ -59,14 +59,14 @@ struct Placement {
 // the face about b* = r_xe sin(deflection) from the edge, and the lobe there
 // sends its near-forward part, ~ 1 / xi^2 outside the 0th-order mask,
 // towards the light: where b* is within R_f (cells near the shadow
-// boundary) that part is most of the light (measured: 16x the Keller
-// point's beside radio_building's side wall), and the Keller-point draws
-// reach it once in thousands. Across the edge xi_perp is a Cauchy of scale
-// 1 / (k sigma) (about the beam's angular width, wider than the mask),
-// truncated to |xi_perp| <= 2 R_f / r_xe; along it xi_par one of the cone's
-// width, hypot(1 / (2 k sigma sin(beta)), exit_term) (exit_term = sigma /
-// r_ey for a light at a point: its exit points are aimed, render/
-// integrator.cpp).
+// boundary) that part is most of the light (beside radio_building's side
+// wall the lobe's light towards the transmitter was 370 times larger at
+// hits 9.5 m along the wall than at its edge), and the Keller-point draws
+// reach it once in thousands (docs/DIFFRACTION.md, "Edge connections"). Across the edge xi_perp is
+// a Cauchy of scale 1 / (k sigma) (about the beam's angular width, wider than the mask), truncated
+// to |xi_perp| <= 2 R_f / r_xe; along it xi_par one of the cone's width, hypot(1 / (2 k sigma
+// sin(beta)), exit_term) (exit_term = sigma / r_ey for a light at a point: its exit points are
+// aimed, render/ integrator.cpp).
 void place_forward(Placement& p, const ConnectionBeam& beam, const dvec3& forward,
                    double exit_term) {
     p.forward_share = 0.0;

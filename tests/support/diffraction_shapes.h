@@ -20,6 +20,15 @@ inline std::vector<diffraction::FootprintTriangle> facing_rectangle(
             {{a, c, b}, {n, std::nullopt, std::nullopt}}};  // edge a -> c is the diagonal
 }
 
+/// An L-shaped plate (a concave corner at the origin): [-s, 0] x [-s, s] and
+/// [0, s] x [-s, 0] (m), facing a beam along +z.
+inline std::vector<diffraction::FootprintTriangle> l_shaped_plate(double s) {
+    std::vector<diffraction::FootprintTriangle> plate = facing_rectangle(-s, 0.0, -s, s);
+    const auto arm = facing_rectangle(0.0, s, -s, 0.0);
+    plate.insert(plate.end(), arm.begin(), arm.end());
+    return plate;
+}
+
 // An n x n grid over [x0, x1] x [y0, y1] at z = 0, facing a beam along +z,
 // as 2 n^2 triangles with their neighbours' normals (quad (i, j) is the
 // triangles (a, d, c) and (a, c, b), as facing_rectangle).

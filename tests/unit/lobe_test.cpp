@@ -180,10 +180,7 @@ TEST_CASE("lobe: D against the quadrature of g (a report, not a bound)", "[diffr
 TEST_CASE("lobe: exit points are never on the projected obstacle", "[diffraction]") {
     const double s = 25 * 500e-9;
     // An L-shaped plate (a concave corner) and a slit between two plates.
-    std::vector<FootprintTriangle> l_shape =
-        test::facing_rectangle(-1.0 * s, 0.0, -1.0 * s, 1.0 * s);
-    const auto arm = test::facing_rectangle(0.0, 1.0 * s, -1.0 * s, 0.0);
-    l_shape.insert(l_shape.end(), arm.begin(), arm.end());
+    const std::vector<FootprintTriangle> l_shape = test::l_shaped_plate(s);
     std::vector<FootprintTriangle> slit = test::facing_rectangle(-9 * s, -0.2 * s, -9 * s, 9 * s);
     const auto right = test::facing_rectangle(0.2 * s, 9 * s, -9 * s, 9 * s);
     slit.insert(slit.end(), right.begin(), right.end());

@@ -55,11 +55,7 @@ TEST_CASE("targeted exit points: the connection's mean is the model's", "[stat][
     const double s = 25 * 500e-9;
     // An L-shaped plate: a concave corner, where the model redraws covered
     // points (the mean of the attempts restores the mean of its accepted ones).
-    std::vector<FootprintTriangle> l_shape =
-        test::facing_rectangle(-1.0 * s, 0.0, -1.0 * s, 1.0 * s);
-    const auto arm = test::facing_rectangle(0.0, 1.0 * s, -1.0 * s, 0.0);
-    l_shape.insert(l_shape.end(), arm.begin(), arm.end());
-    const Lobe l_lobe(build_aperture(l_shape, test::lobe_test_beam(25)));
+    const Lobe l_lobe(build_aperture(test::l_shaped_plate(s), test::lobe_test_beam(25)));
     const auto configs = test::lobe_configurations();
     struct Case {
         const char* name;
