@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/discrete_cdf.h"
 #include "render/light.h"
@@ -232,6 +233,8 @@ void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBea
     entries_.clear();
     cdf_.clear();
     beam_ = beam;
+    sees_a_light_ = false;
+    inside_ = false;
     const dvec3 x(x0);
     for (std::size_t l = 0; l < scene.lights.size(); ++l) {
         const float pmf = scene.light_sampler.pmf(l);
@@ -244,10 +247,25 @@ void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBea
         // (and no cost per sample) for it.
         if (skip_seen_lights) {
             ++counters.shadow;
-            const bool seen = anchor.at_infinity ? !scene.bvh.occluded(x0, -anchor.direction)
-                                                 : visible(scene, x0, anchor.position);
-            if (seen)
+            const vec3 to = anchor.at_infinity ? -anchor.direction : anchor.position - x0;
+            const RayHit blocker = scene.bvh.intersect(
+                x0, to, anchor.at_infinity ? std::numeric_limits<float>::infinity() : 0.9999f);
+            if (!blocker.valid()) {
+                sees_a_light_ = true;
                 continue;
+            }
+            // Inside a closed solid (a cell straddling a wall): the rays to
+            // the light and away from it both meet the back of a face. Its
+            // entries would all be blocked; none are listed.
+            const auto from_behind = [&](const RayHit& hit, const vec3& dir) {
+                return hit.valid() &&
+                       glm::dot(scene.meshes[hit.mesh].area_normal(hit.triangle), dir) > 0.0f;
+            };
+            if (from_behind(blocker, to) && from_behind(scene.bvh.intersect(x0, -to), -to)) {
+                ++counters.shadow;
+                inside_ = true;
+                continue;
+            }
         }
         const std::size_t first = entries_.size();
         double sum = 0;

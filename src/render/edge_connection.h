@@ -110,6 +110,13 @@ class EdgeConnection {
     void prepare(const detail::SceneData& scene, const ConnectionBeam& beam, const vec3& x0,
                  RayCounters& counters, bool skip_seen_lights = true);
     bool empty() const { return entries_.empty(); }
+    /// Whether prepare() found its point seeing a light (with
+    /// skip_seen_lights; such lights get no entries).
+    bool sees_a_light() const { return sees_a_light_; }
+    /// Whether prepare() found its point inside a closed solid (its rays
+    /// to a light and away from it both meet the back of a face; with
+    /// skip_seen_lights): it then lists no entries for that light.
+    bool inside() const { return inside_; }
     std::size_t size() const { return entries_.size(); }
 
     /// Places every entry at a sample's point x (world, m): its Keller
@@ -135,6 +142,8 @@ class EdgeConnection {
     ConnectionBeam beam_;
     std::vector<Placed> placed_;  // by entry, at point_
     glm::dvec3 point_{0.0};
+    bool sees_a_light_ = false;
+    bool inside_ = false;
 };
 
 }  // namespace fsdiff

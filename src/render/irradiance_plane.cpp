@@ -51,6 +51,17 @@ EdgeConnection* connections_for(const detail::SceneData& scene, const Integrator
         const DiffractionConfig& c = *settings.diffraction;
         const ConnectionBeam beam{kTwoPiD / c.wavelength_m, c.sigma_m, c.footprint_radius()};
         cache.connection.prepare(scene, beam, plane.point(vec2(cell) + 0.5f), counters);
+        // A cell whose centre lies inside a solid (a cell straddling a
+        // wall) would get no entries, though its samples outside it are
+        // shadowed cells like any: where the centre has no entry and lies
+        // inside a solid, the cell's quarter points are tried in turn.
+        const bool inside = cache.connection.inside();
+        for (int q = 0;
+             q < 4 && inside && cache.connection.empty() && !cache.connection.sees_a_light(); ++q)
+            cache.connection.prepare(
+                scene, beam,
+                plane.point(vec2(cell) + vec2(0.25f + 0.5f * (q & 1), 0.25f + 0.5f * (q >> 1))),
+                counters);
         cache.render_id = settings.render_id;
         cache.plane = &plane;
         cache.cell = cell;

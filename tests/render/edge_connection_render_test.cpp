@@ -95,3 +95,30 @@ TEST_CASE("edge connections: the same image for any thread count", "[render][dif
     const Image three = render(*scene, s);
     CHECK(one.pixels == three.pixels);
 }
+
+TEST_CASE("edge connections: a cell whose centre lies inside a wall gets them",
+          "[render][diffraction]") {
+    // One 1 m cell straddling the building's side wall x = -10 (its centre
+    // 0.2 m inside, two of its quarter points 0.05 m outside): its samples
+    // outside the wall are in the shadow of the front-left corner. Prepared at the centre alone, its rays to the
+    // light are blocked at once and no edge is seen: no entries, and
+    // connections would carry nothing.
+    test::SceneBuilder b;
+    const int wall = b.material(make_lambert(Spectrum(0.0f)));
+    b.set_diffraction(wall);
+    b.box_solid(vec3(-10, 0, -5), vec3(10, 15, 5), wall);
+    b.point_light(vec3(0, 5, -40), Spectrum(1.0f));
+    b.irradiance_plane("map", {-9.8f, 1.5f, 2.0f}, {0, 1, 0}, {0, 0, -1}, {1, 1}, {1, 1});
+    b.data().defaults.diffraction.wavelength_m = wavelength_of_frequency(3.5e9);
+    const auto scene = b.build();
+    RenderSettings s;
+    s.irradiance_plane = "map";
+    s.spp = 256;
+    s.connections = Connections::Mis;
+    RenderStats stats;
+    const Image image = render(*scene, s, &stats);
+    INFO("carried: paths " << stats.carried_paths << ", connections "
+                           << stats.carried_connections);
+    CHECK(stats.carried_connections > 0.0);
+    CHECK(image.at(0, 0, 0) > 0.0f);
+}
