@@ -56,8 +56,8 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
     const std::map<std::string, Connections> connections{
         {"mis", Connections::Mis}, {"off", Connections::Off}, {"only", Connections::Only}};
     cmd->add_option("--connections", o.settings.connections,
-                    "Edge connections at irradiance-plane cells (experimental): off (default), "
-                    "mis, or only (for comparisons)")
+                    "Edge connections at irradiance-plane cells and at a camera path's first "
+                    "vertex (experimental): off (default), mis, or only (cells, for comparisons)")
         ->transform(CLI::CheckedTransformer(connections, CLI::ignore_case))
         ->option_text("mis|off|only");
     const std::map<std::string, LightPaths> light_paths{

@@ -4,6 +4,7 @@
 #include "geometry/ray_offset.h"
 #include "render/diffraction_vertex.h"
 #include "render/direct_light.h"
+#include "render/edge_connection.h"
 #include "render/interaction.h"
 #include "render/scatter.h"
 
@@ -96,6 +97,37 @@ Spectrum emission_seen(const detail::SceneData& scene, const IntegratorSettings&
     return path.beta * le * power_heuristic(path.prev_pdf, light_pdf);
 }
 
+// The first vertex's connection direction (PathStart::first_vertex): a
+// direction drawn from the connections at the hit `it` that the path
+// arrived at along d_in and left through its shader with throughput
+// path.vertex_beta, traced as a path of its own whose paths of two or more
+// segments share the power heuristic with the BSDF's (one-segment paths,
+// emission it meets, are the BSDF's and the light sampling's).
+Spectrum first_vertex_connection(const detail::SceneData& scene, const IntegratorSettings& settings,
+                                 const Interaction& it, const vec3& d_in, const PathState& path,
+                                 EdgeConnection& connection, Rng& rng, RayCounters& counters,
+                                 DiffractionCounters* dc) {
+    const double u_entry = rng.uniform_double();
+    const glm::dvec2 u(rng.uniform_double(), rng.uniform_double());
+    vec3 w;
+    float pdf = 0.0f;
+    if (!connection.sample(u_entry, u, w, pdf))
+        return Spectrum(0.0f);
+    const Bsdf& bsdf = *it.material->bsdf;
+    const vec3 wo_local = it.frame.to_local(-d_in), wi_local = it.frame.to_local(w);
+    const Spectrum f = bsdf.eval(wo_local, wi_local);
+    if (is_black(f))
+        return Spectrum(0.0f);
+    PathStart start;
+    start.specular = false;
+    start.pdf = pdf;
+    start.first_emission = false;
+    start.continuation_weight = power_heuristic(pdf, bsdf.pdf(wo_local, wi_local));
+    const vec3 o = offset_ray_origin(it.sp, it.ng, w);
+    return path.vertex_beta * f * (1.0f / pdf) *
+           trace_path(scene, settings, o, w, rng, counters, dc, start);
+}
+
 }  // namespace
 
 Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& settings, vec3 o,
@@ -110,6 +142,7 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
     path.prev_p = o;
     PathLighting lighting(scene, settings, rng, counters, radiance);
     ++counters.camera;
+    float bsdf_weight = 1.0f;  // the first vertex's BSDF direction against its connections'
     for (int depth = 0;; ++depth) {
         const RayHit hit = scene.bvh.intersect(path.o, path.d);
         const bool counts = depth > 0 || start.first_emission;
@@ -123,6 +156,8 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
             radiance += emission_seen(scene, settings, it, path);
         if (depth == 0)
             path.beta *= start.continuation_weight;
+        if (depth == 1)
+            path.beta *= bsdf_weight;
         if (depth >= settings.max_depth)
             break;
         // Beside a camera's light paths (render/camera_light_paths.h) a
@@ -136,8 +171,25 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
             path.surface_only = true;
             lighting.set_enabled(false);
         }
-        if (!scatter(scene, settings, Transport::Radiance, it, path, rng, diffraction_counters,
-                     &lighting))
+        const vec3 d_in = path.d;
+        path.vertex_beta = Spectrum(0.0f);
+        const bool scattered = scatter(scene, settings, Transport::Radiance, it, path, rng,
+                                       diffraction_counters, &lighting);
+        // At a camera path's first vertex, a non-delta shader choice (whatever
+        // its own sample gave) also leaves in a connection direction.
+        if (depth == 0 && start.first_vertex && !is_black(path.vertex_beta) &&
+            !it.material->bsdf->is_delta()) {
+            EdgeConnection& c = *start.first_vertex;
+            c.set_point(scene, it.sp.p);
+            if (scattered)
+                bsdf_weight = power_heuristic(path.prev_pdf, c.pdf(path.d));
+            const Spectrum part = first_vertex_connection(scene, settings, it, d_in, path, c, rng,
+                                                          counters, diffraction_counters);
+            radiance += part;
+            if (start.first_vertex_part)
+                *start.first_vertex_part += part;
+        }
+        if (!scattered)
             break;
         if (first_beside_light_paths) {
             lighting.set_enabled(true);

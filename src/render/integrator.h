@@ -24,6 +24,7 @@ struct RayCounters {
 
 struct DiffractionConfig;
 struct DiffractionCounters;
+class EdgeConnection;
 
 struct IntegratorSettings {
     int max_depth = 8;
@@ -61,6 +62,14 @@ struct PathStart {
     /// Multiplies the throughput from the first hit on: the MIS weight of
     /// the first direction for paths of two or more segments.
     float continuation_weight = 1.0f;
+    /// A camera path's edge connections at its first vertex (prepared for
+    /// its pixel, render/sensor.cpp), or null: where that vertex is a
+    /// non-delta shader choice, one more direction is drawn from them and
+    /// combined with the BSDF's by the power heuristic, as at a cell.
+    EdgeConnection* first_vertex = nullptr;
+    /// Receives what first_vertex's directions carried (part of the
+    /// result), for --stats; may be null.
+    Spectrum* first_vertex_part = nullptr;
 };
 
 /// Radiance arriving at o along -d (d: unit direction of the first ray).

@@ -84,6 +84,15 @@ void resolve(const detail::SceneData& scene, const RenderSettings& settings, Res
     r.diffraction = resolve_diffraction(defaults.diffraction.overridden_by(settings.diffraction));
     r.diffracting = scene.footprint && !settings.no_diffraction;
     r.light_paths = resolve_light_paths(scene, settings, r);
+    // A camera's connections are at its paths' first vertex, whose lobe
+    // paths the light paths count: the two are not combined (yet).
+    if (r.sensor.camera && settings.connections == Connections::Only)
+        throw Error(Error::Kind::Usage,
+                    "--connections only: is for irradiance planes (a camera uses mis or off)");
+    if (r.sensor.camera && settings.connections != Connections::Off &&
+        r.light_paths != LightPaths::Off)
+        throw Error(Error::Kind::Usage,
+                    "--connections: a camera's cannot be combined with --light-paths yet");
 }
 
 // Measures the sensor into the film with `threads` threads; false when stopped.

@@ -58,6 +58,7 @@ bool scatter_at_surface(const Interaction& it, Transport mode, PathState& path, 
     const vec3 wo_local = it.frame.to_local(-path.d);
     if (lighting)
         lighting->at_surface(it, wo_local, path);
+    path.vertex_beta = path.beta;
     const vec2 u(rng.uniform(), rng.uniform());
     const auto bs = bsdf.sample(wo_local, u, rng.uniform());
     if (!bs || is_black(bs->weight))

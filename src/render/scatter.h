@@ -48,6 +48,9 @@ struct PathState {
     /// of the throughput (the lobe's paths are a camera's light paths',
     /// render/camera_light_paths.h).
     bool surface_only = false;
+    /// The throughput a shader choice was made with (before its BSDF
+    /// weight), for strategies that leave that vertex in another direction.
+    Spectrum vertex_beta{0.0f};
 };
 
 /// A lobe's exit point (diffraction::Lobe::sample_exit_point) and the

@@ -3,10 +3,58 @@
 #include <cmath>
 
 #include "fsdiff/error.h"
+#include "render/diffraction_vertex.h"
+#include "render/edge_connection.h"
+#include "render/interaction.h"
 
 namespace fsdiff {
 
 namespace {
+
+// A camera's edge connections (--connections with a camera): for each
+// pixel, prepared on its first sample at the first hit of the ray through
+// its centre (just off the surface, on the camera's side) when that hit's
+// shader is not a delta one, and reused for the pixel's next samples on
+// that thread; deterministic per pixel for any thread count.
+struct PixelConnections {
+    std::uint64_t render_id = 0;
+    const Camera* camera = nullptr;
+    glm::ivec2 pixel{-1};
+    bool usable = false;
+    EdgeConnection connection;
+};
+
+EdgeConnection* connections_for(const detail::SceneData& scene, const IntegratorSettings& settings,
+                                const Camera& camera, vec2 raster, RayCounters& counters) {
+    if (!settings.diffraction || settings.connections == Connections::Off ||
+        settings.light_paths != LightPaths::Off || scene.diffracting_edges.empty() ||
+        scene.light_sampler.empty())
+        return nullptr;
+    thread_local PixelConnections cache;
+    const glm::ivec2 pixel(static_cast<int>(std::floor(raster.x)),
+                           static_cast<int>(std::floor(raster.y)));
+    if (cache.render_id != settings.render_id || cache.camera != &camera || cache.pixel != pixel) {
+        cache.render_id = settings.render_id;
+        cache.camera = &camera;
+        cache.pixel = pixel;
+        cache.usable = false;
+        const CameraRay ray = camera.generate(vec2(pixel) + 0.5f);
+        ++counters.camera;
+        const RayHit hit = scene.bvh.intersect(ray.o, ray.d);
+        if (hit.valid()) {
+            const Interaction it = make_interaction(scene, hit);
+            if (!it.material->bsdf->is_delta()) {
+                const DiffractionConfig& c = *settings.diffraction;
+                const ConnectionBeam beam{kTwoPiD / c.wavelength_m, c.sigma_m,
+                                          c.footprint_radius()};
+                cache.connection.prepare(scene, beam, offset_ray_origin(it.sp, it.ng, -ray.d),
+                                         counters);
+                cache.usable = !cache.connection.empty();
+            }
+        }
+    }
+    return cache.usable ? &cache.connection : nullptr;
+}
 
 class CameraSensor final : public Sensor {
   public:
@@ -18,9 +66,14 @@ class CameraSensor final : public Sensor {
     Spectrum estimate(const detail::SceneData& scene, const IntegratorSettings& settings,
                       vec2 raster, Rng& rng, RayCounters& counters,
                       DiffractionCounters* dc) const override {
+        PathStart start;
+        Spectrum connected(0.0f);
+        start.first_vertex = connections_for(scene, settings, camera_, raster, counters);
+        start.first_vertex_part = &connected;
         const CameraRay ray = camera_.generate(raster);
-        const Spectrum l = trace_path(scene, settings, ray.o, ray.d, rng, counters, dc);
-        add_finite_mean(counters.carried_paths, l);
+        const Spectrum l = trace_path(scene, settings, ray.o, ray.d, rng, counters, dc, start);
+        add_finite_mean(counters.carried_paths, l - connected);
+        add_finite_mean(counters.carried_connections, connected);
         return l;
     }
 

@@ -100,9 +100,9 @@ TEST_CASE("edge connections: a cell whose centre lies inside a wall gets them",
           "[render][diffraction]") {
     // One 1 m cell straddling the building's side wall x = -10 (its centre
     // 0.2 m inside, two of its quarter points 0.05 m outside): its samples
-    // outside the wall are in the shadow of the front-left corner. Prepared at the centre alone, its rays to the
-    // light are blocked at once and no edge is seen: no entries, and
-    // connections would carry nothing.
+    // outside the wall are in the shadow of the front-left corner. Prepared at the centre alone,
+    // its rays to the light are blocked at once and no edge is seen: no entries, and connections
+    // would carry nothing.
     test::SceneBuilder b;
     const int wall = b.material(make_lambert(Spectrum(0.0f)));
     b.set_diffraction(wall);
@@ -117,8 +117,74 @@ TEST_CASE("edge connections: a cell whose centre lies inside a wall gets them",
     s.connections = Connections::Mis;
     RenderStats stats;
     const Image image = render(*scene, s, &stats);
-    INFO("carried: paths " << stats.carried_paths << ", connections "
-                           << stats.carried_connections);
+    INFO("carried: paths " << stats.carried_paths << ", connections " << stats.carried_connections);
     CHECK(stats.carried_connections > 0.0);
     CHECK(image.at(0, 0, 0) > 0.0f);
+}
+
+TEST_CASE("edge connections: a camera's, with them and without, the same image",
+          "[stat][render][diffraction]") {
+    // A black diffracting building on a grey ground lit by a point light,
+    // seen from above behind its corner (the scene of the light-paths
+    // corner test): the ground there is lit only by diffraction, through
+    // the camera paths' first vertex (the ground), a bounce and a lobe. A
+    // wide beam (lambda = 1 m, sigma = 1 lambda) lets camera paths alone
+    // converge; connections from the ground's pixels aim at the corner.
+    test::SceneBuilder b;
+    const int wall = b.material(make_lambert(Spectrum(0.0f)));
+    const int ground = b.material(make_lambert(Spectrum(0.5f)));
+    b.set_diffraction(wall);
+    b.box_solid(vec3(-10, 0, -5), vec3(10, 15, 5), wall);
+    b.quad(vec3(-60, 0, -60), vec3(0, 0, 120), vec3(120, 0, 0), ground);
+    b.point_light(vec3(0, 5, -40), Spectrum(1000.0f));
+    b.perspective_camera(vec3(-14, 20, 12), vec3(0, -1, 0), vec3(0, 0, -1), 0.5f);
+    b.data().defaults.diffraction.wavelength_m = 1.0;
+    b.data().defaults.diffraction.sigma_wavelengths = 1.0;
+    const auto scene = b.build();
+    const auto run = [&](Connections c, std::uint64_t seed, int spp, RenderStats* stats,
+                         bool diffraction = true) {
+        RenderSettings s;
+        s.width = 16;
+        s.height = 16;
+        s.spp = spp;
+        s.max_depth = 2;
+        s.seed = seed;
+        s.connections = c;
+        s.no_diffraction = !diffraction;
+        return render(*scene, s, stats);
+    };
+    RenderStats with_stats, without_stats;
+    const Image plain = run(Connections::Off, 1, 4, nullptr, false);
+    const Image without = run(Connections::Off, 2, 65536, &without_stats);
+    const Image with = run(Connections::Mis, 3, 16384, &with_stats);
+    INFO("carried with connections: paths " << with_stats.carried_paths << ", connections "
+                                            << with_stats.carried_connections);
+    CHECK(without_stats.carried_connections == 0.0);
+    CHECK(with_stats.carried_connections > 0.0);
+    // The shadow (lit by diffraction only) and the lit ground, each as one
+    // region: one observation per pixel (its channels share their paths).
+    for (const bool lit : {false, true}) {
+        RunningStats level, diff;
+        for (int y = 0; y < 16; ++y)
+            for (int x = 0; x < 16; ++x)
+                if ((plain.at(x, y, 0) > 0.0f) == lit) {
+                    const double a = static_cast<double>(with.at(x, y, 0));
+                    const double c = static_cast<double>(without.at(x, y, 0));
+                    level.add(c);
+                    diff.add(a - c);
+                }
+        REQUIRE(level.count() >= 32);
+        const TTestResult t = t_test(diff, 0.0);
+        INFO((lit ? "lit" : "shadow")
+             << ", " << level.count() << " pixels: without " << level.mean() << ", with differs by "
+             << diff.mean() << " +- " << diff.std_error() << ", p = " << t.p_value);
+        CHECK(t.p_value > 0.01);
+        CHECK(level.mean() > 0.0);
+        // Power: 3 standard errors are 15 % of the level where lit, 30 % in
+        // the shadow, where the paths without connections are the noisy
+        // side (measured: their seed-to-seed standard error 8 % of the
+        // level at 65 536 paths, the connections' 0.6 % at 16 384); counting
+        // the connections' paths twice would add about 100 % there.
+        CHECK(diff.std_error() < (lit ? 0.05 : 0.1) * level.mean());
+    }
 }

@@ -147,3 +147,28 @@ TEST_CASE("cli: --light-paths is a camera's and needs a black background", "[cli
     CHECK(grey.output.find("needs a black background") != std::string::npos);
     CHECK(!fs::exists(dir + "/grey.exr"));
 }
+
+TEST_CASE("cli: a camera's --connections are mis or off, without light paths", "[cli]") {
+    const std::string dir = temp_dir("cli_camera_connections");
+    const std::string canyon = source_path("scenes/street_canyon.gltf");
+    const CliResult ok =
+        run_cli({"render", canyon, "-o", dir + "/ok.exr", "--spp", "2", "--resolution", "24x16",
+                 "--connections", "mis", "--stats", dir + "/ok.json", "-q"});
+    INFO(ok.output);
+    REQUIRE(ok.exit_code == 0);
+    std::ifstream in(dir + "/ok.json");
+    const auto stats = nlohmann::json::parse(in);
+    REQUIRE(stats.contains("carried"));
+    CHECK(stats["carried"].contains("connections"));
+    const CliResult only = run_cli({"render", canyon, "-o", dir + "/only.exr", "--connections",
+                                    "only", "--resolution", "24x16", "-q"});
+    CHECK(only.exit_code != 0);
+    CHECK(only.output.find("--connections only: is for irradiance planes") != std::string::npos);
+    const CliResult both =
+        run_cli({"render", canyon, "-o", dir + "/both.exr", "--connections", "mis", "--light-paths",
+                 "diffracted", "--resolution", "24x16", "-q"});
+    CHECK(both.exit_code != 0);
+    CHECK(both.output.find("cannot be combined with --light-paths") != std::string::npos);
+    CHECK(!fs::exists(dir + "/only.exr"));
+    CHECK(!fs::exists(dir + "/both.exr"));
+}
