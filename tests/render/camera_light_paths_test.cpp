@@ -13,6 +13,7 @@
 #include "render/camera.h"
 #include "render/light.h"
 #include "tests/render/render_stats.h"
+#include "tests/support/building_scenes.h"
 #include "tests/support/scene_builder.h"
 #include "tests/support/stats.h"
 
@@ -170,18 +171,12 @@ TEST_CASE("a camera's light paths: light bent around a corner, every path counte
     // lobe broad enough that camera paths (ground, bounce, lobe, light
     // sampling) converge too. max_depth 2: one bounce and one diffraction.
     test::SceneBuilder b;
-    const int wall = b.material(make_lambert(Spectrum(0.0f)));
-    const int ground = b.material(make_lambert(Spectrum(0.5f)));
-    b.set_diffraction(wall);
-    b.box_solid(vec3(-10, 0, -5), vec3(10, 15, 5), wall);
-    b.quad(vec3(-60, 0, -60), vec3(0, 0, 120), vec3(120, 0, 0), ground);
+    test::add_black_building(b);
+    test::add_corner_view(b);
     // A spot light aimed past the corner at the ground the camera sees,
     // so that a good share of the light rays land in view.
     b.data().lights.push_back(make_spot_light(vec3(0, 5, -40), glm::normalize(vec3(-14, -5, 52)),
                                               Spectrum(1.0f), 0.2f, 0.25f));
-    b.perspective_camera(vec3(-14, 20, 12), vec3(0, -1, 0), vec3(0, 0, -1), 0.5f);
-    b.data().defaults.diffraction.wavelength_m = 1.0;
-    b.data().defaults.diffraction.sigma_wavelengths = 1.0;
     b.data().defaults.diffraction.far_field_wavelengths = 0.0;
     const auto scene = b.build();
     const auto run = [&](LightPaths lp, std::uint64_t seed, RenderStats* stats = nullptr,

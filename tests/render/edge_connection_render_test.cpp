@@ -6,6 +6,7 @@
 
 #include "fsdiff/render.h"
 #include "tests/render/render_stats.h"
+#include "tests/support/building_scenes.h"
 #include "tests/support/scene_builder.h"
 #include "tests/support/stats.h"
 
@@ -23,9 +24,7 @@ TEST_CASE("edge connections: with MIS and without, the same light around a corne
     // with three seed sets gave 2.9, 3.5 and 14.9 (one firefly) against
     // 4.1-4.6 for the other two, in units of 1e-6 W m^-2.)
     test::SceneBuilder b;
-    const int wall = b.material(make_lambert(Spectrum(0.0f)));
-    b.set_diffraction(wall);
-    b.box_solid(vec3(-10, 0, -5), vec3(10, 15, 5), wall);
+    test::add_black_building(b);
     b.point_light(vec3(0, 5, -40), Spectrum(1.0f));
     // Beside the building's left side, behind its front-left corner.
     b.irradiance_plane("map", {-13, 1.5, 14}, {0, 1, 0}, {0, 0, -1}, {6, 16}, {3, 8});
@@ -78,9 +77,7 @@ TEST_CASE("edge connections: the same image for any thread count", "[render][dif
     // Each thread prepares the entries of the cells it samples (a cell's
     // sample ranges may run on different threads): deterministic per cell.
     test::SceneBuilder b;
-    const int wall = b.material(make_lambert(Spectrum(0.0f)));
-    b.set_diffraction(wall);
-    b.box_solid(vec3(-10, 0, -5), vec3(10, 15, 5), wall);
+    test::add_black_building(b);
     b.point_light(vec3(0, 5, -40), Spectrum(1.0f));
     b.irradiance_plane("map", {0, 1.5, 16}, {0, 1, 0}, {0, 0, -1}, {40, 20}, {12, 6});
     b.data().defaults.diffraction.wavelength_m = wavelength_of_frequency(3.5e9);
@@ -104,9 +101,7 @@ TEST_CASE("edge connections: a cell whose centre lies inside a wall gets them",
     // its rays to the light are blocked at once and no edge is seen: no entries, and connections
     // would carry nothing.
     test::SceneBuilder b;
-    const int wall = b.material(make_lambert(Spectrum(0.0f)));
-    b.set_diffraction(wall);
-    b.box_solid(vec3(-10, 0, -5), vec3(10, 15, 5), wall);
+    test::add_black_building(b);
     b.point_light(vec3(0, 5, -40), Spectrum(1.0f));
     b.irradiance_plane("map", {-9.8f, 1.5f, 2.0f}, {0, 1, 0}, {0, 0, -1}, {1, 1}, {1, 1});
     b.data().defaults.diffraction.wavelength_m = wavelength_of_frequency(3.5e9);
@@ -126,20 +121,14 @@ TEST_CASE("edge connections: a camera's, with them and without, the same image",
           "[stat][render][diffraction]") {
     // A black diffracting building on a grey ground lit by a point light,
     // seen from above behind its corner (the scene of the light-paths
-    // corner test): the ground there is lit only by diffraction, through
-    // the camera paths' first vertex (the ground), a bounce and a lobe. A
-    // wide beam (lambda = 1 m, sigma = 1 lambda) lets camera paths alone
-    // converge; connections from the ground's pixels aim at the corner.
+    // corner test, with its wide beam): the ground there is lit only by
+    // diffraction, through the camera paths' first vertex (the ground), a
+    // bounce and a lobe; connections from the ground's pixels aim at the
+    // corner.
     test::SceneBuilder b;
-    const int wall = b.material(make_lambert(Spectrum(0.0f)));
-    const int ground = b.material(make_lambert(Spectrum(0.5f)));
-    b.set_diffraction(wall);
-    b.box_solid(vec3(-10, 0, -5), vec3(10, 15, 5), wall);
-    b.quad(vec3(-60, 0, -60), vec3(0, 0, 120), vec3(120, 0, 0), ground);
+    test::add_black_building(b);
+    test::add_corner_view(b);
     b.point_light(vec3(0, 5, -40), Spectrum(1000.0f));
-    b.perspective_camera(vec3(-14, 20, 12), vec3(0, -1, 0), vec3(0, 0, -1), 0.5f);
-    b.data().defaults.diffraction.wavelength_m = 1.0;
-    b.data().defaults.diffraction.sigma_wavelengths = 1.0;
     const auto scene = b.build();
     const auto run = [&](Connections c, std::uint64_t seed, int spp, RenderStats* stats,
                          bool diffraction = true) {

@@ -1,0 +1,29 @@
+// The building of the edge-connection and light-path tests, for
+// test::SceneBuilder.
+#pragma once
+
+#include "tests/support/scene_builder.h"
+
+namespace fsdiff::test {
+
+/// A black, diffracting 20 x 15 x 10 m building: x in [-10, 10], y in
+/// [0, 15], z in [-5, 5] (m). Returns its material.
+inline int add_black_building(SceneBuilder& b) {
+    const int wall = b.material(make_lambert(Spectrum(0.0f)));
+    b.set_diffraction(wall);
+    b.box_solid(vec3(-10, 0, -5), vec3(10, 15, 5), wall);
+    return wall;
+}
+
+/// A grey (0.5) ground under it and a camera looking down on the ground
+/// behind its front-left corner, with a beam so wide (lambda = 1 m, sigma =
+/// 1 lambda) that a camera's own paths converge in the corner's shadow.
+inline void add_corner_view(SceneBuilder& b) {
+    const int ground = b.material(make_lambert(Spectrum(0.5f)));
+    b.quad(vec3(-60, 0, -60), vec3(0, 0, 120), vec3(120, 0, 0), ground);
+    b.perspective_camera(vec3(-14, 20, 12), vec3(0, -1, 0), vec3(0, 0, -1), 0.5f);
+    b.data().defaults.diffraction.wavelength_m = 1.0;
+    b.data().defaults.diffraction.sigma_wavelengths = 1.0;
+}
+
+}  // namespace fsdiff::test
