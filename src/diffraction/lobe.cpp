@@ -317,10 +317,10 @@ namespace {
 struct PieceTarget {
     double s0 = 0, s1 = 0, center = 0, gamma = 0, atan_lo = 0, atan_mass = 0;
     double mass() const { return atan_mass * kInvPiD; }
-    double uniform_share() const { return atan_mass > 1e-12 ? kTargetedExitUniformShare : 1.0; }
+    double uniform_share() const { return atan_mass > 1e-9 ? kTargetedExitUniformShare : 1.0; }
     double density(double along) const {  // per unit of along
         double d = uniform_share() / (s1 - s0);
-        if (atan_mass > 1e-12) {
+        if (atan_mass > 1e-9) {
             const double v = (along - center) / gamma;
             d += (1.0 - uniform_share()) / (gamma * (1.0 + v * v) * atan_mass);
         }

@@ -125,8 +125,9 @@ class Lobe {
     /// attempt of sample_exit_point; empty when the point is covered (a
     /// concave corner) or the piece has no part in the footprint. Times the
     /// attempts that sample_exit_point took for the lobe's own exit point
-    /// (whose mean is 1 / P(a first attempt is not covered)), it has the
-    /// model's mean for f; docs/ALGORITHM.md section 5.
+    /// (whose mean is 1 / P(a first attempt is not covered), but for its
+    /// cap of 64 attempts), it has the model's mean for f; docs/ALGORITHM.md
+    /// section 5.
     struct TargetedExit {
         glm::dvec3 point{0.0};
         double weight = 0;

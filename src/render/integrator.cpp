@@ -1,5 +1,7 @@
 #include "render/integrator.h"
 
+#include <algorithm>
+
 #include "core/frame.h"
 #include "geometry/ray_offset.h"
 #include "render/diffraction_vertex.h"
@@ -123,9 +125,14 @@ Spectrum first_vertex_connection(const detail::SceneData& scene, const Integrato
     start.pdf = pdf;
     start.first_emission = false;
     start.continuation_weight = power_heuristic(pdf, bsdf.pdf(wo_local, wi_local));
+    // Its first hit is the camera path's second vertex: one scattering
+    // event fewer (else its longest paths would be counted by it alone).
+    IntegratorSettings rest = settings;
+    rest.max_depth = settings.max_depth - 1;
+    rest.russian_roulette_depth = std::max(0, settings.russian_roulette_depth - 1);
     const vec3 o = offset_ray_origin(it.sp, it.ng, w);
     return path.vertex_beta * f * (1.0f / pdf) *
-           trace_path(scene, settings, o, w, rng, counters, dc, start);
+           trace_path(scene, rest, o, w, rng, counters, dc, start);
 }
 
 }  // namespace
@@ -181,7 +188,8 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
             !it.material->bsdf->is_delta()) {
             EdgeConnection& c = *start.first_vertex;
             c.set_point(scene, it.sp.p);
-            if (scattered)
+            // A delta sample (a mixture's mirror part) is no connection's.
+            if (scattered && !path.specular)
                 bsdf_weight = power_heuristic(path.prev_pdf, c.pdf(path.d));
             const Spectrum part = first_vertex_connection(scene, settings, it, d_in, path, c, rng,
                                                           counters, diffraction_counters);

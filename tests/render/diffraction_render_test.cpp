@@ -340,12 +340,14 @@ TEST_CASE("radio: diffraction fills the shadow behind a building", "[render][dif
             // is about 6 dB brighter than a knife edge near the boundary,
             // docs/KNIFE_EDGE.md; measured at (18.75, 34.75) with 2000
             // paths per cell, 0.26 of free space, +- 0.2 %.)
-            // Only beside the building (one diffraction, at a vertical
-            // edge): straight behind it paths need two diffractions, which
-            // are found by chance and still heavy-tailed (issue 11).
+            // So beside the building (one diffraction, at a vertical
+            // edge). Straight behind it paths need two diffractions (or
+            // the model's projection through it), found by chance and
+            // still heavy-tailed (issue 11): there only that no cell is
+            // brighter than free space (in any model the shadow is darker;
+            // measured at this seed: up to 0.79 of it).
             const double r2 = cx * cx + 8.5 * 8.5 + (cz + 40) * (cz + 40);
-            if (std::abs(cx) > 10.0)
-                CHECK(static_cast<double>(on.at(x, y, 0)) < 0.5 / r2);
+            CHECK(static_cast<double>(on.at(x, y, 0)) < (std::abs(cx) > 10.0 ? 0.5 : 1.0) / r2);
         }
     const auto& d = on_stats.diffraction_stats;
     INFO("shadow cells " << shadow_cells << ", filled " << filled << "; lobes " << d.lobes

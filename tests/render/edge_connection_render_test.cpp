@@ -119,61 +119,87 @@ TEST_CASE("edge connections: a cell whose centre lies inside a wall gets them",
 
 TEST_CASE("edge connections: a camera's, with them and without, the same image",
           "[stat][render][diffraction]") {
-    // A black diffracting building on a grey ground lit by a point light,
-    // seen from above behind its corner (the scene of the light-paths
-    // corner test, with its wide beam): the ground there is lit only by
+    // A black diffracting building on a ground lit by a point light, seen
+    // from above behind its corner (the scene of the light-paths corner
+    // test, with its wide beam): the ground there is lit only by
     // diffraction, through the camera paths' first vertex (the ground), a
     // bounce and a lobe; connections from the ground's pixels aim at the
-    // corner.
-    test::SceneBuilder b;
-    test::add_black_building(b);
-    test::add_corner_view(b);
-    b.point_light(vec3(0, 5, -40), Spectrum(1000.0f));
-    const auto scene = b.build();
-    const auto run = [&](Connections c, std::uint64_t seed, int spp, RenderStats* stats,
-                         bool diffraction = true) {
-        RenderSettings s;
-        s.width = 16;
-        s.height = 16;
-        s.spp = spp;
-        s.max_depth = 2;
-        s.seed = seed;
-        s.connections = c;
-        s.no_diffraction = !diffraction;
-        return render(*scene, s, stats);
+    // corner. Cases: a grey ground at max_depth 2; the same at max_depth 1,
+    // where the connections carry nothing (their path must have one
+    // scattering event fewer than the camera's; without that, this case
+    // fails); a ground that is half mirror (a mixed shader, whose delta
+    // samples keep weight 1: here the mirrored rays go to the sky, where no
+    // connection aims, so this case does not catch a weight given to them;
+    // integrator.cpp argues it).
+    struct Case {
+        const char* name;
+        int max_depth;
+        bool mirror;
     };
-    RenderStats with_stats, without_stats;
-    const Image plain = run(Connections::Off, 1, 4, nullptr, false);
-    const Image without = run(Connections::Off, 2, 65536, &without_stats);
-    const Image with = run(Connections::Mis, 3, 16384, &with_stats);
-    INFO("carried with connections: paths " << with_stats.carried_paths << ", connections "
-                                            << with_stats.carried_connections);
-    CHECK(without_stats.carried_connections == 0.0);
-    CHECK(with_stats.carried_connections > 0.0);
-    // The shadow (lit by diffraction only) and the lit ground, each as one
-    // region: one observation per pixel (its channels share their paths).
-    for (const bool lit : {false, true}) {
-        RunningStats level, diff;
-        for (int y = 0; y < 16; ++y)
-            for (int x = 0; x < 16; ++x)
-                if ((plain.at(x, y, 0) > 0.0f) == lit) {
-                    const double a = static_cast<double>(with.at(x, y, 0));
-                    const double c = static_cast<double>(without.at(x, y, 0));
-                    level.add(c);
-                    diff.add(a - c);
-                }
-        REQUIRE(level.count() >= 32);
-        const TTestResult t = t_test(diff, 0.0);
-        INFO((lit ? "lit" : "shadow")
-             << ", " << level.count() << " pixels: without " << level.mean() << ", with differs by "
-             << diff.mean() << " +- " << diff.std_error() << ", p = " << t.p_value);
-        CHECK(t.p_value > 0.01);
-        CHECK(level.mean() > 0.0);
-        // Power: 3 standard errors are 15 % of the level where lit, 30 % in
-        // the shadow, where the paths without connections are the noisy
-        // side (measured: their seed-to-seed standard error 8 % of the
-        // level at 65 536 paths, the connections' 0.6 % at 16 384); counting
-        // the connections' paths twice would add about 100 % there.
-        CHECK(diff.std_error() < (lit ? 0.05 : 0.1) * level.mean());
+    for (const Case& c :
+         {Case{"grey ground, max depth 2", 2, false}, Case{"grey ground, max depth 1", 1, false},
+          Case{"half-mirror ground, max depth 2", 2, true}}) {
+        INFO(c.name);
+        test::SceneBuilder b;
+        test::add_black_building(b);
+        test::add_corner_view(b, c.mirror ? make_mix(make_lambert(Spectrum(0.5f)),
+                                                     make_conductor(Spectrum(0.9f), 0.0f), 0.5f)
+                                          : nullptr);
+        b.point_light(vec3(0, 5, -40), Spectrum(1000.0f));
+        const auto scene = b.build();
+        const auto run = [&](Connections connections, std::uint64_t seed, int spp,
+                             RenderStats* stats, bool diffraction = true) {
+            RenderSettings s;
+            s.width = 16;
+            s.height = 16;
+            s.spp = spp;
+            s.max_depth = c.max_depth;
+            s.seed = seed;
+            s.connections = connections;
+            s.no_diffraction = !diffraction;
+            return render(*scene, s, stats);
+        };
+        RenderStats with_stats, without_stats;
+        const Image plain = run(Connections::Off, 1, 4, nullptr, false);
+        const Image without = run(Connections::Off, 2, 65536, &without_stats);
+        const Image with = run(Connections::Mis, 3, 16384, &with_stats);
+        INFO("carried with connections: paths " << with_stats.carried_paths << ", connections "
+                                                << with_stats.carried_connections);
+        CHECK(without_stats.carried_connections == 0.0);
+        // The shadow (lit by diffraction only) and the lit ground, each as
+        // one region: one observation per pixel (its channels share their
+        // paths).
+        for (const bool lit : {false, true}) {
+            RunningStats level, diff;
+            for (int y = 0; y < 16; ++y)
+                for (int x = 0; x < 16; ++x)
+                    if ((plain.at(x, y, 0) > 0.0f) == lit) {
+                        const double a = static_cast<double>(with.at(x, y, 0));
+                        const double o = static_cast<double>(without.at(x, y, 0));
+                        level.add(o);
+                        diff.add(a - o);
+                    }
+            REQUIRE(level.count() >= 32);
+            INFO((lit ? "lit" : "shadow")
+                 << ", " << level.count() << " pixels: without " << level.mean()
+                 << ", with differs by " << diff.mean() << " +- " << diff.std_error());
+            const TTestResult t = t_test(diff, 0.0);
+            INFO("p = " << t.p_value);
+            CHECK(t.p_value > 0.01);
+            CHECK(level.mean() > 0.0);
+            // Power: 3 standard errors are 15 % of the level where lit, 30 %
+            // in the shadow, where the paths without connections are the
+            // noisy side (measured: their seed-to-seed standard error 8 % of
+            // the level at 65 536 paths, the connections' 0.6 % at 16 384);
+            // counting the connections' paths twice would add about 100 %
+            // there.
+            CHECK(diff.std_error() < (lit ? 0.05 : 0.1) * level.mean());
+        }
+        // At max depth 1 a connection's path may not scatter: it carries
+        // nothing (the shadow's light is then lobes the camera sees).
+        if (c.max_depth > 1)
+            CHECK(with_stats.carried_connections > 0.0);
+        else
+            CHECK(with_stats.carried_connections == 0.0);
     }
 }

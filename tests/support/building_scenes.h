@@ -2,6 +2,8 @@
 // test::SceneBuilder.
 #pragma once
 
+#include <memory>
+
 #include "tests/support/scene_builder.h"
 
 namespace fsdiff::test {
@@ -15,11 +17,13 @@ inline int add_black_building(SceneBuilder& b) {
     return wall;
 }
 
-/// A grey (0.5) ground under it and a camera looking down on the ground
-/// behind its front-left corner, with a beam so wide (lambda = 1 m, sigma =
-/// 1 lambda) that a camera's own paths converge in the corner's shadow.
-inline void add_corner_view(SceneBuilder& b) {
-    const int ground = b.material(make_lambert(Spectrum(0.5f)));
+/// A ground under it (grey, 0.5, unless `ground_bsdf` is given) and a camera
+/// looking down on the ground behind its front-left corner, with a beam so
+/// wide (lambda = 1 m, sigma = 1 lambda) that a camera's own paths converge
+/// in the corner's shadow.
+inline void add_corner_view(SceneBuilder& b, std::unique_ptr<Bsdf> ground_bsdf = nullptr) {
+    const int ground =
+        b.material(ground_bsdf ? std::move(ground_bsdf) : make_lambert(Spectrum(0.5f)));
     b.quad(vec3(-60, 0, -60), vec3(0, 0, 120), vec3(120, 0, 0), ground);
     b.perspective_camera(vec3(-14, 20, 12), vec3(0, -1, 0), vec3(0, 0, -1), 0.5f);
     b.data().defaults.diffraction.wavelength_m = 1.0;
