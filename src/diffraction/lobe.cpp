@@ -6,6 +6,7 @@
 
 #include "core/discrete_cdf.h"
 #include "core/rng.h"
+#include "core/truncated_cauchy.h"
 #include "diffraction/canonical_distribution.h"
 #include "diffraction/lobe_tables.h"
 
@@ -311,28 +312,29 @@ std::optional<glm::dvec3> Lobe::sample_exit_point(double u_select, glm::dvec2 u,
 namespace {
 
 // Where along a piece (`along`: 0 at v - e/2, 1 at v + e/2) the direction
-// to `target` lies on the beam's cone, as a truncated Cauchy on the piece's
-// part [s0, s1] inside the footprint; `mass` is the share of the untruncated
-// Cauchy on [s0, s1] (0: the uniform part only).
+// to `target` lies on the beam's cone: a Cauchy on the piece's part
+// [s0, s1] inside the footprint (`aimed` false: no such point to aim at,
+// the uniform part only).
 struct PieceTarget {
-    double s0 = 0, s1 = 0, center = 0, gamma = 0, atan_lo = 0, atan_mass = 0;
-    double mass() const { return atan_mass * kInvPiD; }
-    double uniform_share() const { return atan_mass > 1e-9 ? kTargetedExitUniformShare : 1.0; }
-    double density(double along) const {  // per unit of along
-        double d = uniform_share() / (s1 - s0);
-        if (atan_mass > 1e-9) {
-            const double v = (along - center) / gamma;
-            d += (1.0 - uniform_share()) / (gamma * (1.0 + v * v) * atan_mass);
-        }
-        return d;
+    double s0 = 0, s1 = 0;
+    bool in_footprint = false, aimed = false;
+    TruncatedCauchy along;
+    /// The share of the untruncated Cauchy on [s0, s1].
+    double mass() const { return aimed ? along.mass * kInvPiD : 0.0; }
+    double uniform_share() const { return aimed ? kTargetedExitUniformShare : 1.0; }
+    double density(double x) const {  // per unit of along
+        return uniform_share() / (s1 - s0) + (aimed ? (1.0 - uniform_share()) * along.pdf(x) : 0.0);
     }
 };
 
+// False when the piece has no part in the footprint.
 bool target_piece(const Aperture& ap, const EdgePiece& e, const glm::dvec3& target,
                   PieceTarget& pt) {
-    if (!clip_segment_to_disk(e.v - 0.5 * e.e, e.v + 0.5 * e.e, ap.footprint_radius, pt.s0,
-                              pt.s1) ||
-        !(pt.s1 > pt.s0))
+    pt.aimed = false;
+    pt.in_footprint =
+        clip_segment_to_disk(e.v - 0.5 * e.e, e.v + 0.5 * e.e, ap.footprint_radius, pt.s0, pt.s1) &&
+        pt.s1 > pt.s0;
+    if (!pt.in_footprint)
         return false;
     // The piece in world: from w0 (along = 0) by `edge` per unit of along.
     const glm::dvec2 a = e.v - 0.5 * e.e;
@@ -348,17 +350,14 @@ bool target_piece(const Aperture& ap, const EdgePiece& e, const glm::dvec3& targ
     const double rho_y = glm::length(r - z_y * unit);
     const double c = glm::dot(ap.d, unit);
     const double sin2 = 1.0 - c * c;
-    pt.atan_mass = 0;
     if (rho_y > 0.0 && sin2 > 1e-12) {
-        pt.center = (z_y - c * rho_y / std::sqrt(sin2)) / edge_len;
+        const double center = (z_y - c * rho_y / std::sqrt(sin2)) / edge_len;
         const double r_y = rho_y / std::sqrt(sin2);  // from the cone's point to the target
         // The pattern's 1 / (2 k sigma) in omega . u, x 1.2 (a Gaussian's
         // half width at half maximum), in along.
-        pt.gamma = 0.6 * r_y / (ap.k * ap.sigma * sin2) / edge_len;
-        if (pt.gamma > 0.0 && std::isfinite(pt.center) && std::isfinite(pt.gamma)) {
-            pt.atan_lo = std::atan((pt.s0 - pt.center) / pt.gamma);
-            pt.atan_mass = std::atan((pt.s1 - pt.center) / pt.gamma) - pt.atan_lo;
-        }
+        const double gamma = 0.6 * r_y / (ap.k * ap.sigma * sin2) / edge_len;
+        pt.aimed = gamma > 0.0 && std::isfinite(center) && std::isfinite(gamma) &&
+                   pt.along.init(center, gamma, pt.s0, pt.s1);
     }
     return true;
 }
@@ -375,54 +374,42 @@ std::optional<Lobe::TargetedExit> Lobe::sample_exit_point_toward(const glm::dvec
     // that a piece whose part in the footprint holds no point on its cone
     // is seldom chosen, and no piece's weight exceeds 1 / that share (the
     // lobe towards a direction is the sum of every piece's pattern: an exit
-    // on one piece can see the target on another's cone).
+    // on one piece can see the target on another's cone). One pass over the
+    // pieces; per thread, reused: no allocation per connection.
     const std::size_t n = aperture_.edges.size();
-    const auto model = [&](std::size_t j) { return exit_cdf_[j + 1] - exit_cdf_[j]; };
-    const auto aimed = [&](std::size_t j, PieceTarget& pt) {
-        return model(j) > 0.0 && target_piece(aperture_, aperture_.edges[j], target, pt)
-                   ? model(j) * pt.mass()
-                   : 0.0;
-    };
-    PieceTarget pt;
+    thread_local std::vector<PieceTarget> targets;
+    thread_local std::vector<double> cdf;
+    targets.resize(n);
+    cdf.assign(n + 1, 0.0);
     double aimed_total = 0;
-    for (std::size_t j = 0; j < n; ++j)
-        aimed_total += aimed(j, pt);
-    const double share = aimed_total > 0.0 ? kTargetedExitUniformShare : 1.0;
-    const auto chance = [&](std::size_t j, PieceTarget& t) {
-        const double a = aimed(j, t);  // also fills t
-        return share * model(j) + (aimed_total > 0.0 ? (1.0 - share) * a / aimed_total : 0.0);
-    };
-    double acc = 0, p_chosen = 0;
-    std::size_t chosen = n;
     for (std::size_t j = 0; j < n; ++j) {
-        p_chosen = chance(j, pt);
-        acc += p_chosen;
-        if (p_chosen > 0.0 && u_select < acc) {
-            chosen = j;
-            break;
-        }
+        const double model = exit_cdf_[j + 1] - exit_cdf_[j];
+        targets[j].in_footprint = false;
+        const bool inside =
+            model > 0.0 && target_piece(aperture_, aperture_.edges[j], target, targets[j]);
+        cdf[j + 1] = inside ? model * targets[j].mass() : 0.0;  // the aimed weight, for now
+        aimed_total += cdf[j + 1];
     }
-    if (chosen == n) {  // rounding: the last piece with a chance
-        for (std::size_t j = n; j-- > 0;)
-            if ((p_chosen = chance(j, pt)) > 0.0) {
-                chosen = j;
-                break;
-            }
+    const double share = aimed_total > 0.0 ? kTargetedExitUniformShare : 1.0;
+    for (std::size_t j = 0; j < n; ++j) {
+        const double model = exit_cdf_[j + 1] - exit_cdf_[j];
+        const double aimed_j = aimed_total > 0.0 ? cdf[j + 1] / aimed_total : 0.0;
+        cdf[j + 1] = cdf[j] + share * model + (1.0 - share) * aimed_j;
     }
-    if (chosen == n)
-        return std::nullopt;
+    cdf[n] = 1.0;
+    const std::size_t chosen = find_cdf_bin(cdf.data(), n, u_select);
+    const double p_chosen = cdf[chosen + 1] - cdf[chosen];
+    const double model = exit_cdf_[chosen + 1] - exit_cdf_[chosen];
+    const PieceTarget& pt = targets[chosen];
     // A piece with no part in the footprint: the model's attempt fails too.
-    if (!target_piece(aperture_, aperture_.edges[chosen], target, pt))
+    if (!pt.in_footprint)
         return std::nullopt;
     const double along =
-        u.z < pt.uniform_share()
-            ? pt.s0 + (pt.s1 - pt.s0) * u.x
-            : std::clamp(pt.center + pt.gamma * std::tan(pt.atan_lo + u.x * pt.atan_mass), pt.s0,
-                         pt.s1);
+        u.z < pt.uniform_share() ? pt.s0 + (pt.s1 - pt.s0) * u.x : pt.along.sample(u.x);
     const auto point = exit_point_on(aperture_.edges[chosen], along, u.y);
     if (!point)
         return std::nullopt;
-    const double ratio_piece = model(chosen) / p_chosen;
+    const double ratio_piece = model / p_chosen;
     const double ratio_along = 1.0 / ((pt.s1 - pt.s0) * pt.density(along));
     return TargetedExit{*point, ratio_piece * ratio_along};
 }

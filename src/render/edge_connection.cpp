@@ -5,6 +5,8 @@
 #include <limits>
 
 #include "core/discrete_cdf.h"
+#include "core/truncated_cauchy.h"
+#include "render/diffraction_vertex.h"
 #include "render/light.h"
 
 namespace fsdiff {
@@ -12,29 +14,6 @@ namespace fsdiff {
 namespace {
 
 using glm::dvec3;
-
-// A Cauchy density of scale gamma around c, truncated to [lo, hi].
-struct TruncatedCauchy {
-    double c = 0, gamma = 1, cdf_lo = 0, mass = 0, lo = 0, hi = 0;
-    bool init(double center, double scale, double low, double high) {
-        c = center;
-        gamma = scale;
-        lo = low;
-        hi = high;
-        cdf_lo = std::atan((lo - c) / gamma);
-        mass = std::atan((hi - c) / gamma) - cdf_lo;  // pi times the probability of [lo, hi]
-        return mass > 1e-9;
-    }
-    double sample(double u) const {
-        return std::clamp(c + gamma * std::tan(cdf_lo + u * mass), lo, hi);
-    }
-    double pdf(double x) const {
-        if (!(x >= lo && x <= hi))
-            return 0.0;
-        const double v = (x - c) / gamma;
-        return 1.0 / (gamma * (1.0 + v * v) * mass);
-    }
-};
 
 // One entry's proposal at a point x: the face's frame, the truncated
 // Cauchy along the edge and the truncated exponential into the face; and
@@ -227,6 +206,16 @@ bool visible(const detail::SceneData& scene, const vec3& from, const vec3& to) {
 }
 
 }  // namespace
+
+bool connections_enabled(const detail::SceneData& scene, const IntegratorSettings& settings) {
+    return settings.diffraction && settings.connections != Connections::Off &&
+           !scene.diffracting_edges.empty() && !scene.light_sampler.empty();
+}
+
+ConnectionBeam connection_beam(const IntegratorSettings& settings) {
+    const DiffractionConfig& c = *settings.diffraction;
+    return {kTwoPiD / c.wavelength_m, c.sigma_m, c.footprint_radius()};
+}
 
 void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBeam& beam,
                              const vec3& x0, RayCounters& counters, bool skip_seen_lights) {

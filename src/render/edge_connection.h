@@ -96,6 +96,12 @@ struct ConnectionBeam {
     double footprint_radius = 0;  ///< R_f, m
 };
 
+/// Whether a render's sensors draw edge connections: diffraction on,
+/// connections not Off, and a scene with diffracting edges and lights.
+bool connections_enabled(const detail::SceneData& scene, const IntegratorSettings& settings);
+/// The beam of a render's diffraction parameters (settings.diffraction).
+ConnectionBeam connection_beam(const IntegratorSettings& settings);
+
 class EdgeConnection {
   public:
     EdgeConnection();

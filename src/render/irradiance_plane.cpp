@@ -42,14 +42,12 @@ struct ConnectionCache {
 
 EdgeConnection* connections_for(const detail::SceneData& scene, const IntegratorSettings& settings,
                                 const IrradiancePlane& plane, vec2 r, RayCounters& counters) {
-    if (!settings.diffraction || settings.connections == Connections::Off ||
-        scene.diffracting_edges.empty() || scene.light_sampler.empty())
+    if (!connections_enabled(scene, settings))
         return nullptr;
     thread_local ConnectionCache cache;
     const glm::ivec2 cell(static_cast<int>(std::floor(r.x)), static_cast<int>(std::floor(r.y)));
     if (cache.render_id != settings.render_id || cache.plane != &plane || cache.cell != cell) {
-        const DiffractionConfig& c = *settings.diffraction;
-        const ConnectionBeam beam{kTwoPiD / c.wavelength_m, c.sigma_m, c.footprint_radius()};
+        const ConnectionBeam beam = connection_beam(settings);
         cache.connection.prepare(scene, beam, plane.point(vec2(cell) + 0.5f), counters);
         // A cell whose centre lies inside a solid (a cell straddling a
         // wall) would get no entries, though its samples outside it are

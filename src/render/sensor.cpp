@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "fsdiff/error.h"
-#include "render/diffraction_vertex.h"
 #include "render/edge_connection.h"
 #include "render/interaction.h"
 
@@ -26,9 +25,7 @@ struct PixelConnections {
 
 EdgeConnection* connections_for(const detail::SceneData& scene, const IntegratorSettings& settings,
                                 const Camera& camera, vec2 raster, RayCounters& counters) {
-    if (!settings.diffraction || settings.connections == Connections::Off ||
-        settings.light_paths != LightPaths::Off || scene.diffracting_edges.empty() ||
-        scene.light_sampler.empty())
+    if (!connections_enabled(scene, settings))  // (render() refuses them with light paths)
         return nullptr;
     thread_local PixelConnections cache;
     const glm::ivec2 pixel(static_cast<int>(std::floor(raster.x)),
@@ -44,11 +41,8 @@ EdgeConnection* connections_for(const detail::SceneData& scene, const Integrator
         if (hit.valid()) {
             const Interaction it = make_interaction(scene, hit);
             if (!it.material->bsdf->is_delta()) {
-                const DiffractionConfig& c = *settings.diffraction;
-                const ConnectionBeam beam{kTwoPiD / c.wavelength_m, c.sigma_m,
-                                          c.footprint_radius()};
-                cache.connection.prepare(scene, beam, offset_ray_origin(it.sp, it.ng, -ray.d),
-                                         counters);
+                cache.connection.prepare(scene, connection_beam(settings),
+                                         offset_ray_origin(it.sp, it.ng, -ray.d), counters);
                 cache.usable = !cache.connection.empty();
             }
         }
