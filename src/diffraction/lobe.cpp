@@ -306,6 +306,8 @@ std::optional<glm::dvec3> Lobe::sample_exit_point(double u_select, glm::dvec2 u,
             return point;
         }
     }
+    if (attempts)
+        *attempts = kExitAttempts;
     return std::nullopt;
 }
 

@@ -105,7 +105,7 @@ class Lobe {
     /// none is found or the lobe is empty. The returned point's projection is
     /// outside every projected triangle of the aperture.
     /// `attempts` (optional) receives the number of points drawn, the last
-    /// one returned.
+    /// one returned (all of them, 64, when none was found).
     std::optional<glm::dvec3> sample_exit_point(double u_select, glm::dvec2 u,
                                                 int* attempts = nullptr) const;
 
@@ -124,10 +124,11 @@ class Lobe {
     /// E[weight f(point)] = E[f(p) 1(p not covered)] with p the first
     /// attempt of sample_exit_point; empty when the point is covered (a
     /// concave corner) or the piece has no part in the footprint. Times the
-    /// attempts that sample_exit_point took for the lobe's own exit point
-    /// (whose mean is 1 / P(a first attempt is not covered), but for its
-    /// cap of 64 attempts), it has the model's mean for f; docs/ALGORITHM.md
-    /// section 5.
+    /// attempts that sample_exit_point took for the lobe's own exit point,
+    /// counted also when it found none (their mean is then
+    /// (1 - P(covered)^64) / P(a first attempt is not covered)), it has the
+    /// model's mean for f, the model's lost paths included;
+    /// docs/ALGORITHM.md section 5.
     struct TargetedExit {
         glm::dvec3 point{0.0};
         double weight = 0;

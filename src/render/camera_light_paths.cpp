@@ -39,15 +39,15 @@ class CameraConnections final : public LightRayObserver, public VertexLighting {
             return;
         // A pinhole gets an exit point aimed at it (as a point light does,
         // render/integrator.cpp).
-        vec3 x = exit.point;
-        float factor = 1.0f;
+        vec3 x = exit.point.value_or(vec3(0.0f));
+        float factor = exit.point ? 1.0f : 0.0f;
         if (const auto eye = camera_.pinhole()) {
             const TargetedExit t = targeted_exit(lobe, exit.attempts, *eye, rng_);
             x = t.point;
             factor = t.factor;
-            if (!(factor > 0.0f))
-                return;
         }
+        if (!(factor > 0.0f))
+            return;
         CameraConnection c;
         if (!camera_.connect(x, c))
             return;

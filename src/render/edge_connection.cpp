@@ -212,6 +212,35 @@ bool connections_enabled(const detail::SceneData& scene, const IntegratorSetting
            !scene.diffracting_edges.empty() && !scene.light_sampler.empty();
 }
 
+namespace {
+
+// Whether x0 lies inside a closed solid, given the first hit `blocker` of
+// its ray towards a light (direction `to`): that ray meets the back of a
+// face, and so do at least two of three more (away from the light and
+// both ways across it). One ray alone can meet a coincident face first: a
+// block's bottom face on a ground at its height may report the ground's
+// front face (the street canyon's blocks).
+bool inside_solid(const detail::SceneData& scene, const vec3& x0, const vec3& to,
+                  const RayHit& blocker, RayCounters& counters) {
+    const auto from_behind = [&](const RayHit& hit, const vec3& dir) {
+        return hit.valid() &&
+               glm::dot(scene.meshes[hit.mesh].area_normal(hit.triangle), dir) > 0.0f;
+    };
+    if (!from_behind(blocker, to))
+        return false;
+    const vec3 w = glm::normalize(to);
+    const vec3 across = glm::normalize(
+        glm::cross(w, std::abs(w.y) < 0.9f ? vec3(0.0f, 1.0f, 0.0f) : vec3(1.0f, 0.0f, 0.0f)));
+    int behind = 0;
+    for (const vec3& dir : {-w, across, -across}) {
+        ++counters.shadow;
+        behind += from_behind(scene.bvh.intersect(x0, dir), dir) ? 1 : 0;
+    }
+    return behind >= 2;
+}
+
+}  // namespace
+
 ConnectionBeam connection_beam(const IntegratorSettings& settings) {
     const DiffractionConfig& c = *settings.diffraction;
     return {kTwoPiD / c.wavelength_m, c.sigma_m, c.footprint_radius()};
@@ -243,15 +272,9 @@ void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBea
                 sees_a_light_ = true;
                 continue;
             }
-            // Inside a closed solid (a cell straddling a wall): the rays to
-            // the light and away from it both meet the back of a face. Its
-            // entries would all be blocked; none are listed.
-            const auto from_behind = [&](const RayHit& hit, const vec3& dir) {
-                return hit.valid() &&
-                       glm::dot(scene.meshes[hit.mesh].area_normal(hit.triangle), dir) > 0.0f;
-            };
-            if (from_behind(blocker, to) && from_behind(scene.bvh.intersect(x0, -to), -to)) {
-                ++counters.shadow;
+            // Inside a closed solid (a cell straddling a wall): its entries
+            // would all be blocked; none are listed.
+            if (inside_solid(scene, x0, to, blocker, counters)) {
                 inside_ = true;
                 continue;
             }

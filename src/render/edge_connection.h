@@ -119,9 +119,9 @@ class EdgeConnection {
     /// Whether prepare() found its point seeing a light (with
     /// skip_seen_lights; such lights get no entries).
     bool sees_a_light() const { return sees_a_light_; }
-    /// Whether prepare() found its point inside a closed solid (its rays
-    /// to a light and away from it both meet the back of a face; with
-    /// skip_seen_lights): it then lists no entries for that light.
+    /// Whether prepare() found its point inside a closed solid (its ray
+    /// to a light meets the back of a face, and so do two of three more;
+    /// with skip_seen_lights): it then lists no entries for that light.
     bool inside() const { return inside_; }
     std::size_t size() const { return entries_.size(); }
 

@@ -34,7 +34,8 @@ class PathLighting final : public VertexLighting {
         const auto place = [&](const Light& light) {
             const LightAnchor anchor = light.anchor();
             if (!light.is_delta() || anchor.at_infinity)
-                return LightingPoint{exit.point, 1.0f};
+                return exit.point ? LightingPoint{*exit.point, 1.0f}
+                                  : LightingPoint{vec3(0.0f), 0.0f};
             const TargetedExit t = targeted_exit(lobe, exit.attempts, anchor.position, rng_);
             return LightingPoint{t.point, t.factor};
         };

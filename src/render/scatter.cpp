@@ -20,13 +20,15 @@ bool scatter_through_lobe(const diffraction::Lobe& lobe, double scale, int direc
     int attempts = 1;
     const auto exit =
         lobe.sample_exit_point(rng.uniform(), {rng.uniform(), rng.uniform()}, &attempts);
+    if (lighting)
+        lighting->at_lobe_exit(
+            lobe, LobeExit{exit ? std::optional<vec3>(vec3(*exit)) : std::nullopt, attempts}, scale,
+            path);
     if (!exit) {
         ++dc.no_exit;
         return false;
     }
     const vec3 x(*exit);
-    if (lighting)
-        lighting->at_lobe_exit(lobe, LobeExit{x, attempts}, scale, path);
     const PathState arriving = path;
     bool any = false;
     for (int i = 0; i < directions; ++i) {

@@ -17,6 +17,8 @@
 // measured reciprocity: docs/ALGORITHM.md section 6).
 #pragma once
 
+#include <optional>
+
 #include <vector>
 
 #include "core/math.h"
@@ -54,9 +56,12 @@ struct PathState {
 };
 
 /// A lobe's exit point (diffraction::Lobe::sample_exit_point) and the
-/// points it drew to find it (for targeted_exit, diffraction_vertex.h).
+/// points it drew to find it (for targeted_exit, diffraction_vertex.h):
+/// when it found none (`point` empty: the path ends there), all 64, and
+/// the lobe's next-event estimation through exit points aimed at a point
+/// still runs, so that its mean is the model's (lobe.h).
 struct LobeExit {
-    vec3 point{0.0f};  ///< world, m
+    std::optional<vec3> point;  ///< world, m
     int attempts = 1;
 };
 

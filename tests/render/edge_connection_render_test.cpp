@@ -102,8 +102,24 @@ TEST_CASE("edge connections: a cell whose centre lies inside a wall gets them",
     // would carry nothing.
     test::SceneBuilder b;
     test::add_black_building(b);
+    SECTION("in free space") {}
+    vec3 centre(-9.8f, 1.5f, 2.0f);
+    SECTION("inside a second building, standing on a ground level with its bottom face") {
+        // The cell's centre 0.2 m inside the east wall of a block behind the
+        // building, its part outside the block in the building's shadow. The
+        // ray from the centre away from the light (down and into the block)
+        // meets the block's bottom face and the ground at once, and may
+        // report the ground's front face: that ray alone would call the
+        // centre outside.
+        const int black = b.material(make_lambert(Spectrum(0.0f)));
+        b.set_diffraction(black);
+        b.box_solid(vec3(-60, 0, 10), vec3(-10.2f, 15, 80), black);
+        b.quad(vec3(-100, 0, -100), vec3(0, 0, 200), vec3(200, 0, 0),
+               b.material(make_lambert(Spectrum(0.0f))));
+        centre = vec3(-10.4f, 1.5f, 15.0f);
+    }
     b.point_light(vec3(0, 5, -40), Spectrum(1.0f));
-    b.irradiance_plane("map", {-9.8f, 1.5f, 2.0f}, {0, 1, 0}, {0, 0, -1}, {1, 1}, {1, 1});
+    b.irradiance_plane("map", centre, {0, 1, 0}, {0, 0, -1}, {1, 1}, {1, 1});
     b.data().defaults.diffraction.wavelength_m = wavelength_of_frequency(3.5e9);
     const auto scene = b.build();
     RenderSettings s;

@@ -40,7 +40,7 @@ Means compare(const Lobe& lobe, const glm::dvec3& y, int n, std::uint64_t seed) 
         const auto e = lobe.sample_exit_point(
             rng.uniform_double(), {rng.uniform_double(), rng.uniform_double()}, &attempts);
         m.model.add(e ? connection_value(lobe, *e, y) : 0.0);
-        m.attempts.add(e ? attempts : 0);
+        m.attempts.add(attempts);  // all 64 when none was found
         const auto t = lobe.sample_exit_point_toward(
             y, rng.uniform_double(),
             {rng.uniform_double(), rng.uniform_double(), rng.uniform_double()});
@@ -62,7 +62,18 @@ TEST_CASE("targeted exit points: the connection's mean is the model's", "[stat][
         const Lobe* lobe;
         double scale;  // a length of the shape, m
     };
+    // A half plane whose exit points are nearly all covered by a plate 2
+    // sigma downstream that starts 0.015 sigma beyond its edge: about one
+    // first attempt in 25 is uncovered, and the model's 64 attempts fail
+    // one time in 14 (the mean of the attempts without those failures would
+    // be 20 % short).
+    auto covered = test::facing_rectangle(-9 * s, 0.0, -9 * s, 9 * s);
+    const auto behind =
+        test::facing_rectangle(0.015 * s, 9 * s, -9 * s, 9 * s, glm::dvec3(0, 0, 2 * s));
+    covered.insert(covered.end(), behind.begin(), behind.end());
+    const Lobe covered_lobe(build_aperture(covered, test::lobe_test_beam(25)));
     const std::vector<Case> cases = {{"L-shaped plate", &l_lobe, s},
+                                     {"half plane, exits covered downstream", &covered_lobe, s},
                                      {configs[2].first, &configs[2].second, 5 * 500e-9},
                                      {configs[3].first, &configs[3].second, 5 * 500e-9}};
     // Targets at 100 and 3000 shape lengths, near the axis and 0.3 rad off it.
@@ -90,6 +101,9 @@ TEST_CASE("targeted exit points: the connection's mean is the model's", "[stat][
                 CHECK(se < 0.05 * m.model.mean());
             }
     }
+    // The covered half plane's first attempts nearly always are.
+    CHECK(compare(covered_lobe, covered_lobe.aperture().p + glm::dvec3(0, 0, 1), 20000, 9)
+              .attempts.mean() > 10.0);
     // The L-shaped plate's first attempts are sometimes covered.
     CHECK(compare(l_lobe, l_lobe.aperture().p + glm::dvec3(0, 0, 1), 20000, 9).attempts.mean() >
           1.0);
