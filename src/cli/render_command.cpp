@@ -60,6 +60,11 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
                     "vertex (experimental): off (default), mis, or only (cells, for comparisons)")
         ->transform(CLI::CheckedTransformer(connections, CLI::ignore_case))
         ->option_text("mis|off|only");
+    cmd->add_option("--connection-order", o.settings.connection_order,
+                    "Highest order of a cell's edge connections: 1 (one edge), or 2 (also pairs "
+                    "of edges where no single edge connects: over a roof, round two corners; "
+                    "default)")
+        ->check(CLI::Range(1, 2));
     const std::map<std::string, LightPaths> light_paths{
         {"all", LightPaths::All}, {"diffracted", LightPaths::Diffracted}, {"off", LightPaths::Off}};
     cmd->add_option("--light-paths", o.settings.light_paths,

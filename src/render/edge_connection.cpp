@@ -68,9 +68,27 @@ void place_forward(Placement& p, const ConnectionBeam& beam, const dvec3& forwar
         p.forward_share = kConnectionForwardShare;
 }
 
-bool place(const DiffractingEdge& edge, int face, const Light& source, const dvec3& x,
+// Where an entry's light comes from: a light, or (a pair's first hop) a
+// point just off its second edge.
+struct Source {
+    dvec3 position{0.0};   // world, m (not at infinity)
+    dvec3 direction{0.0};  // of travel (at infinity)
+    bool at_infinity = false;
+    bool point = false;  // at a point, delta: lobe exits are aimed at it
+};
+
+Source source_of(const Light& light) {
+    const LightAnchor a = light.anchor();
+    return {dvec3(a.position), dvec3(a.direction), a.at_infinity,
+            light.is_delta() && !a.at_infinity};
+}
+
+Source point_source(const dvec3& position) {
+    return {position, dvec3(0.0), false, true};
+}
+
+bool place(const DiffractingEdge& edge, int face, const Source& light, const dvec3& x,
            const ConnectionBeam& beam, Placement& p) {
-    const LightAnchor light = source.anchor();
     p.a = edge.a;
     p.u = edge.u;
     p.n = edge.face[face].n;
@@ -118,9 +136,8 @@ bool place(const DiffractingEdge& edge, int face, const Light& source, const dve
     // (about sigma / sin(beta) along it) holds a point whose direction to
     // the light lies on the beam's cone: the beams that can reach it are
     // those within sigma r_xe / (sin(beta) (r_xe + r_ey)) of t*.
-    const double exit_spread = source.is_delta() && !light.at_infinity
-                                   ? 2.0 * beam.sigma * p.r_xe / (p.sin_beta * (p.r_xe + p.r_ey))
-                                   : 0.0;
+    const double exit_spread =
+        light.point ? 2.0 * beam.sigma * p.r_xe / (p.sin_beta * (p.r_xe + p.r_ey)) : 0.0;
     const double gamma = std::max(0.5 * std::hypot(dt, exit_spread), 1e-9 * (p.length + 1.0));
     if (!p.along[0].init(p.t_star, gamma, 0.0, p.length) ||
         !p.along[1].init(p.t_star, kConnectionWideScale * gamma, 0.0, p.length))
@@ -131,6 +148,65 @@ bool place(const DiffractingEdge& edge, int face, const Light& source, const dve
     p.h_max = beam.footprint_radius / p.foreshortening;
     p.h_mass = -std::expm1(-p.h_max / p.h_scale);
     place_forward(p, beam, -from_light, light.at_infinity ? 0.0 : beam.sigma / p.r_ey);
+    return true;
+}
+
+// A relay's placement (edge_connection.h, second order): along the edge,
+// Cauchy densities around the point where the direction from x lies on
+// the first lobe's cone (omega . u1 = d . u1; Newton from t*), of scale the
+// cone's half width there, 0.6 / (k sigma |d(omega . u1)/dt|), and
+// kConnectionWideScale times that; in depth, no farther from the edge than
+// x itself less the far-field distance (the ray from x must meet the face
+// between x and the edge, far enough to build a lobe).
+// False where the cone meets no point of the edge.
+bool aim_at_cone(const DiffractingEdge& edge, const dvec3& u1, const dvec3& d, const dvec3& x,
+                 const ConnectionBeam& beam, Placement& p) {
+    const double c = glm::dot(d, u1);
+    double t = p.t_star, slope = 0;
+    for (int i = 0; i < 12; ++i) {
+        const dvec3 v = edge.a + t * edge.u - x;
+        const double r = glm::length(v);
+        if (!(r > 0.0))
+            return false;
+        const dvec3 w = v / r;
+        const double f = glm::dot(w, u1) - c;
+        slope = (glm::dot(edge.u, u1) - glm::dot(w, u1) * glm::dot(w, edge.u)) / r;
+        if (!(std::abs(slope) > 1e-12))
+            return false;
+        const double step = f / slope;
+        t = std::clamp(t - step, -edge.length, 2.0 * edge.length);
+        if (std::abs(step) < 1e-9 * (edge.length + 1.0))
+            break;
+    }
+    const double gamma =
+        std::max(0.6 / (beam.k * beam.sigma * std::abs(slope)), 1e-9 * (edge.length + 1.0));
+    if (!p.along[0].init(t, gamma, 0.0, edge.length) ||
+        !p.along[1].init(t, kConnectionWideScale * gamma, 0.0, edge.length))
+        return false;
+    // (Nearer than the far-field distance to x, a hit builds no lobe.)
+    const double h_x = glm::dot(x - edge.a, p.m) - beam.far_field;
+    if (h_x < p.h_max) {
+        if (!(h_x > 0.0))
+            return false;
+        p.h_max = h_x;
+        p.h_mass = -std::expm1(-p.h_max / p.h_scale);
+    }
+    // The forward component, too, on the cone: the direction nearest the
+    // light's (from the stationary point) with omega . u1 = c, spread
+    // across the cone by its half width, 0.6 / (k sigma sin(beta1)).
+    if (p.forward_share > 0.0) {
+        const dvec3 across = p.forward - glm::dot(p.forward, u1) * u1;
+        const double len = glm::length(across);
+        const double sin1 = std::sqrt(std::max(0.0, 1.0 - c * c));
+        p.forward_share = 0.0;
+        if (len > 1e-6 && sin1 > 1e-6) {
+            p.forward = c * u1 + sin1 * across / len;
+            p.f_par = (u1 - c * p.forward) / sin1;
+            p.f_perp = glm::cross(p.forward, p.f_par);
+            if (p.xi_par.init(0.0, 0.6 / (beam.k * beam.sigma * sin1), -0.5, 0.5))
+                p.forward_share = kConnectionForwardShare;
+        }
+    }
     return true;
 }
 
@@ -189,16 +265,50 @@ int silhouette_face(const DiffractingEdge& edge, const dvec3& x) {
     return f0 ? 0 : 1;
 }
 
-// A point just off the edge at its stationary point, outside the solid.
-vec3 off_edge(const DiffractingEdge& edge, const Placement& p, const ConnectionBeam& beam) {
+// A point just off the edge at its point e, outside the solid.
+dvec3 off_edge_at(const DiffractingEdge& edge, const dvec3& e, const ConnectionBeam& beam) {
     dvec3 out = -edge.face[0].m;
     if (edge.faces == 2) {
         out = -(edge.face[0].m + edge.face[1].m);
         const double len = glm::length(out);
         out = len > 1e-6 ? out / len : edge.face[0].n;
     }
-    const double scale = std::max({std::abs(p.e.x), std::abs(p.e.y), std::abs(p.e.z), 1.0});
-    return vec3(p.e + std::max(0.02 * beam.sigma, 1e-5 * scale) * out);
+    const double scale = std::max({std::abs(e.x), std::abs(e.y), std::abs(e.z), 1.0});
+    return e + std::max(0.02 * beam.sigma, 1e-5 * scale) * out;
+}
+
+// The same at a placement's stationary point.
+vec3 off_edge(const DiffractingEdge& edge, const Placement& p, const ConnectionBeam& beam) {
+    return vec3(off_edge_at(edge, p.e, beam));
+}
+
+// Where along the edge's line (t from edge.a) the path from x to the
+// source through it is stationary (the closed form of place()).
+double stationary_along(const DiffractingEdge& edge, const dvec3& x, const Source& source) {
+    const dvec3 rel = x - edge.a;
+    const double z_x = glm::dot(rel, edge.u);
+    const double rho_x = glm::length(rel - z_x * edge.u);
+    if (source.at_infinity) {
+        const double c = glm::dot(source.direction, edge.u);
+        const double s = std::sqrt(std::max(0.0, 1.0 - c * c));
+        return s > 1e-6 ? z_x - rho_x * c / s : z_x;
+    }
+    const dvec3 ry = source.position - edge.a;
+    const double z_y = glm::dot(ry, edge.u);
+    const double rho_y = glm::length(ry - z_y * edge.u);
+    return rho_x + rho_y > 0.0 ? (rho_x * z_y + rho_y * z_x) / (rho_x + rho_y) : z_x;
+}
+
+// Sine of the angle between the edge and the unit direction w.
+double sin_to_edge(const DiffractingEdge& edge, const dvec3& w) {
+    const double c = glm::dot(w, edge.u);
+    return std::sqrt(std::max(0.0, 1.0 - c * c));
+}
+
+// Distance from p to the edge's segment.
+double distance_to_edge(const DiffractingEdge& edge, const dvec3& p) {
+    const double t = std::clamp(glm::dot(p - edge.a, edge.u), 0.0, edge.length);
+    return glm::length(p - (edge.a + t * edge.u));
 }
 
 bool visible(const detail::SceneData& scene, const vec3& from, const vec3& to) {
@@ -243,16 +353,20 @@ bool inside_solid(const detail::SceneData& scene, const vec3& x0, const vec3& to
 
 ConnectionBeam connection_beam(const IntegratorSettings& settings) {
     const DiffractionConfig& c = *settings.diffraction;
-    return {kTwoPiD / c.wavelength_m, c.sigma_m, c.footprint_radius()};
+    return {kTwoPiD / c.wavelength_m, c.sigma_m, c.footprint_radius(), c.far_field_m};
 }
 
 void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBeam& beam,
-                             const vec3& x0, RayCounters& counters, bool skip_seen_lights) {
+                             const vec3& x0, RayCounters& counters, bool skip_seen_lights,
+                             bool pairs) {
     entries_.clear();
     cdf_.clear();
     beam_ = beam;
     sees_a_light_ = false;
     inside_ = false;
+    pairs_ = 0;
+    point_ = dvec3(x0);
+    edges_ = &scene.diffracting_edges;
     const dvec3 x(x0);
     for (std::size_t l = 0; l < scene.lights.size(); ++l) {
         const float pmf = scene.light_sampler.pmf(l);
@@ -285,7 +399,8 @@ void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBea
             const DiffractingEdge& edge = scene.diffracting_edges[j];
             const int face = silhouette_face(edge, x);
             Placement p;
-            if (face < 0 || !place(edge, face, light, x, beam, p) || p.along[0].mass < 0.05 * kPiD)
+            if (face < 0 || !place(edge, face, source_of(light), x, beam, p) ||
+                p.along[0].mass < 0.05 * kPiD)
                 continue;
             const vec3 q = off_edge(edge, p, beam);
             counters.shadow += 2;
@@ -305,6 +420,11 @@ void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBea
                                 static_cast<std::uint8_t>(face), w});
             sum += w;
         }
+        // Second order only where first order finds no edge (its entries
+        // would take draws where first order carries the light, and cost up
+        // to three shadow rays per pair of edges).
+        if (pairs && entries_.size() == first)
+            sum = add_pairs(scene, l, counters);
         for (std::size_t i = first; i < entries_.size(); ++i)
             entries_[i].probability *= static_cast<double>(pmf) / sum;
     }
@@ -321,6 +441,119 @@ void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBea
         cdf_.back() = 1.0;
 }
 
+double EdgeConnection::add_pairs(const detail::SceneData& scene, std::size_t l,
+                                 RayCounters& counters) {
+    const Source y = source_of(*scene.lights[l]);
+    const dvec3 x = point_;
+    const auto& edges = scene.diffracting_edges;
+    // The edges the light can light at all: a silhouette seen from it.
+    const auto lit_face = [&](const DiffractingEdge& e) {
+        return silhouette_face(e, y.at_infinity ? e.a - 1e6 * y.direction : y.position);
+    };
+    const double floor2 = kConnectionDeflectionFloor * kConnectionDeflectionFloor;
+    const std::size_t first = entries_.size();
+    double sum = 0;
+    for (std::size_t j1 = 0; j1 < edges.size(); ++j1) {
+        const DiffractingEdge& e1 = edges[j1];
+        const int f1 = silhouette_face(e1, x);
+        if (f1 < 0)
+            continue;
+        for (std::size_t j2 = 0; j2 < edges.size(); ++j2) {
+            const DiffractingEdge& e2 = edges[j2];
+            if (j2 == j1 || lit_face(e2) < 0)
+                continue;
+            // The path x -> q1 -> q2 -> y stationary on both edges: each
+            // edge's closed form given the other's point, in turn.
+            double t2 =
+                std::clamp(stationary_along(e2, e1.a + 0.5 * e1.length * e1.u, y), 0.0, e2.length);
+            double t1 = 0, t2_free = t2;
+            for (int round = 0; round < 4; ++round) {
+                t1 = std::clamp(stationary_along(e1, x, point_source(e2.a + t2 * e2.u)), 0.0,
+                                e1.length);
+                t2_free = stationary_along(e2, e1.a + t1 * e1.u, y);
+                t2 = std::clamp(t2_free, 0.0, e2.length);
+            }
+            if (std::abs(t2_free - t2) > 0.05 * e2.length)
+                continue;  // the second edge's stationary point is off it
+            const dvec3 q1 = e1.a + t1 * e1.u, q2 = e2.a + t2 * e2.u;
+            const dvec3 q1_off = off_edge_at(e1, q1, beam_), q2_off = off_edge_at(e2, q2, beam_);
+            const int f2 = silhouette_face(e2, q1_off);
+            Placement p;
+            if (f2 < 0 || !place(e1, f1, point_source(q2_off), x, beam_, p) ||
+                p.along[0].mass < 0.05 * kPiD)
+                continue;
+            counters.shadow += 1;
+            if (!visible(scene, vec3(x), vec3(q1_off)))
+                continue;
+            counters.shadow += 1;
+            const bool lit = y.at_infinity ? !scene.bvh.occluded(vec3(q2_off), vec3(-y.direction))
+                                           : visible(scene, vec3(q2_off), vec3(y.position));
+            if (!lit)
+                continue;
+            counters.shadow += 1;
+            if (!visible(scene, vec3(q1_off), vec3(q2_off)))
+                continue;
+            // Two first-order edges in a row (edge_connection.h).
+            const double r1 = glm::length(x - q1), r2 = glm::length(q2 - q1);
+            const double r3 = y.at_infinity ? 1.0 : glm::length(y.position - q2);
+            if (!(r1 > 0.0 && r2 > 0.0 && r3 > 0.0))
+                continue;
+            const dvec3 w1 = (x - q1) / r1, w2 = (q1 - q2) / r2;
+            const dvec3 w3 = y.at_infinity ? y.direction : (q2 - y.position) / r3;
+            const double d1 = std::acos(std::clamp(glm::dot(w2, w1), -1.0, 1.0));
+            const double d2 = std::acos(std::clamp(glm::dot(w3, w2), -1.0, 1.0));
+            const double s1 = sin_to_edge(e1, w1), s2 = sin_to_edge(e2, w2);
+            const double spread =
+                y.at_infinity ? r1 * r2 * (r1 + r2) : r1 * r2 * r3 * (r1 + r2 + r3);
+            const double w =
+                1.0 / (spread * s1 * s1 * s2 * s2 * (d1 * d1 + floor2) * (d2 * d2 + floor2));
+            if (!(w > 0.0) || !std::isfinite(w))
+                continue;
+            Entry entry{static_cast<std::uint32_t>(j1), static_cast<std::uint32_t>(l),
+                        static_cast<std::uint8_t>(f1), w};
+            entry.via = static_cast<std::uint32_t>(j2);
+            entry.via_face = static_cast<std::uint8_t>(f2);
+            entry.source = q2_off;
+            entries_.push_back(entry);
+            sum += w;
+        }
+    }
+    pairs_ += entries_.size() - first;
+    return sum;
+}
+
+void EdgeConnection::relays(const vec3& p, double reach, const vec3& d, EdgeConnection& out) const {
+    out.entries_.clear();
+    out.cdf_.clear();
+    out.placed_.clear();
+    out.beam_ = beam_;
+    out.pairs_ = 0;
+    out.edges_ = edges_;
+    out.beam_dir_ = dvec3(d);
+    const dvec3 pd(p);
+    double total = 0, best = 0;
+    for (const Entry& e : entries_) {
+        if (e.via == kNoEdge || !(distance_to_edge((*edges_)[e.edge], pd) <= reach))
+            continue;
+        Entry relay{e.via, e.light, e.via_face, e.probability};
+        relay.cone_edge = e.edge;
+        out.entries_.push_back(relay);
+        total += e.probability;
+        if (e.probability > best) {
+            best = e.probability;
+            out.target_ = e.source;
+        }
+    }
+    if (out.entries_.empty())
+        return;
+    out.cdf_.push_back(0.0);
+    for (Entry& e : out.entries_) {
+        e.probability /= total;
+        out.cdf_.push_back(out.cdf_.back() + e.probability);
+    }
+    out.cdf_.back() = 1.0;
+}
+
 struct EdgeConnection::Placed {
     bool valid = false;
     Placement p;
@@ -334,8 +567,14 @@ void EdgeConnection::set_point(const detail::SceneData& scene, const vec3& x) {
     placed_.resize(entries_.size());
     for (std::size_t i = 0; i < entries_.size(); ++i) {
         const Entry& e = entries_[i];
-        placed_[i].valid = place(scene.diffracting_edges[e.edge], e.face, *scene.lights[e.light],
-                                 point_, beam_, placed_[i].p);
+        const Source source =
+            e.via == kNoEdge ? source_of(*scene.lights[e.light]) : point_source(e.source);
+        const DiffractingEdge& edge = scene.diffracting_edges[e.edge];
+        Placement& p = placed_[i].p;
+        placed_[i].valid = place(edge, e.face, source, point_, beam_, p);
+        if (placed_[i].valid && e.cone_edge != kNoEdge)
+            placed_[i].valid = aim_at_cone(edge, scene.diffracting_edges[e.cone_edge].u, beam_dir_,
+                                           point_, beam_, p);
     }
 }
 

@@ -64,6 +64,23 @@
 // changes the density of the first direction, and the sensor combines it
 // with its own sampling by MIS (render/irradiance_plane.cpp).
 //
+// Second order (pairs; docs/ALGORITHM.md section 6b, "Second order").
+// Where light reaches x only through two edges (over a roof, round two
+// corners of a block), prepare() also lists (light, e1, e2) entries: e1 a
+// silhouette seen from x0, e2 one seen from e1's side, and the path
+// x0 -> q1 -> q2 -> y stationary on both edges (alternating the closed form
+// of one edge, four rounds), its three segments unblocked. Such an entry
+// draws the first direction as a first-order entry of e1 whose light is a
+// point just off e2 at q2 (fixed by x0). At the first lobe of a path from
+// the point (whichever strategy drew its direction), relays() gives the
+// first-order proposal, at the lobe's exit point, of the entries' second
+// edges whose first edge passes within the lobe's footprint; the lobe's
+// continuation is drawn from the mixture (1 - kRelayShare) lobe +
+// kRelayShare relays, with the mixture's density (render/scatter.cpp).
+// Pairs are listed only for a light no first-order entry of the point
+// reaches; their weights are those of two first-order edges in a row,
+//   w = 1 / (r1 r2 r3 (r1 + r2 + r3) prod_i sin^2(beta_i) (delta_i^2 + delta0^2)).
+//
 // Units: metres, radians, densities per unit solid angle.
 #pragma once
 
@@ -88,12 +105,17 @@ constexpr double kConnectionWideScale = 10.0;
 constexpr double kConnectionForwardShare = 0.5;
 /// delta0 of the entries' weights, rad.
 constexpr double kConnectionDeflectionFloor = 0.05;
+/// The share of the continuation at a point's paths' first lobe drawn from
+/// its relays (where it has any near that lobe).
+constexpr double kRelayShare = 0.5;
 
 /// The beam's parameters the proposal needs (from DiffractionConfig).
 struct ConnectionBeam {
     double k = 0;                 ///< wavenumber, rad/m
     double sigma = 0;             ///< beam sigma, m
     double footprint_radius = 0;  ///< R_f, m
+    /// Shortest arriving segment that builds a lobe (DiffractionConfig), m.
+    double far_field = 0;
 };
 
 /// Whether a render's sensors draw edge connections: diffraction on,
@@ -113,8 +135,10 @@ class EdgeConnection {
     /// per light, two per edge whose stationary point lies on it, counted
     /// in `counters`. `skip_seen_lights` false keeps the lights x0 sees
     /// (for tests of the density, which does not depend on the choice).
+    /// `pairs`: also the second-order entries (up to three shadow rays per
+    /// pair of edges whose stationary path lies on both).
     void prepare(const detail::SceneData& scene, const ConnectionBeam& beam, const vec3& x0,
-                 RayCounters& counters, bool skip_seen_lights = true);
+                 RayCounters& counters, bool skip_seen_lights = true, bool pairs = false);
     bool empty() const { return entries_.empty(); }
     /// Whether prepare() found its point seeing a light (with
     /// skip_seen_lights; such lights get no entries).
@@ -136,18 +160,52 @@ class EdgeConnection {
     /// the point.
     float pdf(const vec3& w) const;
 
+    /// Whether some entry is a pair's (second order).
+    bool has_pairs() const { return pairs_ > 0; }
+    std::size_t pairs() const { return pairs_; }
+    /// Fills `out` with the relays of a lobe whose beam point is `p` (world,
+    /// m): a first-order entry for the second edge of every pair entry
+    /// whose first edge passes within `reach` (m) of p, with the pair's
+    /// probability (renormalised). `out` is empty when there is none; call
+    /// out.set_point at the lobe's exit point before sampling it.
+    /// `d`: the lobe's beam direction (unit): a relay's draws along its edge
+    /// aim where the direction from the exit point lies on the first lobe's
+    /// cone (omega . u1 = d . u1, u1 the pair's first edge), and they stay
+    /// between the edge and the exit point in depth.
+    void relays(const vec3& p, double reach, const vec3& d, EdgeConnection& out) const;
+    /// Of a relays() result: the point just off the second edge of its most
+    /// probable pair, at the pair's stationary point (world, m), at which
+    /// the lobe's exit point is aimed.
+    vec3 relay_target() const { return vec3(target_); }
+
   private:
+    static constexpr std::uint32_t kNoEdge = 0xffffffffu;
     struct Entry {
         std::uint32_t edge = 0, light = 0;
         std::uint8_t face = 0;
         double probability = 0;
+        /// A pair's: its second edge and the face it is met on (kNoEdge:
+        /// first order), and the point just off it at the pair's stationary
+        /// point (world, m), the first hop's source.
+        std::uint32_t via = kNoEdge;
+        std::uint8_t via_face = 0;
+        glm::dvec3 source{0.0};
+        /// A relay's: the pair's first edge, whose lobe's cone it aims at.
+        std::uint32_t cone_edge = kNoEdge;
     };
+    /// Appends light `light`'s pair entries (their weights w as
+    /// probabilities, for prepare() to normalise); returns the sum of w.
+    double add_pairs(const detail::SceneData& scene, std::size_t light, RayCounters& counters);
     struct Placed;  // an entry's placement at the point (edge_connection.cpp)
     std::vector<Entry> entries_;
     std::vector<double> cdf_;
     ConnectionBeam beam_;
     std::vector<Placed> placed_;  // by entry, at point_
     glm::dvec3 point_{0.0};
+    std::size_t pairs_ = 0;
+    glm::dvec3 target_{0.0};                               // relay_target()
+    glm::dvec3 beam_dir_{0.0};                             // a relay's first lobe's beam direction
+    const std::vector<DiffractingEdge>* edges_ = nullptr;  // the scene's, from prepare()
     bool sees_a_light_ = false;
     bool inside_ = false;
 };

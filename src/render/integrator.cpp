@@ -148,6 +148,7 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
     path.specular = start.specular;
     path.prev_pdf = start.pdf;
     path.prev_p = o;
+    path.relays = start.relays;
     PathLighting lighting(scene, settings, rng, counters, radiance);
     ++counters.camera;
     float bsdf_weight = 1.0f;  // the first vertex's BSDF direction against its connections'
@@ -183,6 +184,7 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
         path.vertex_beta = Spectrum(0.0f);
         const bool scattered = scatter(scene, settings, Transport::Radiance, it, path, rng,
                                        diffraction_counters, &lighting);
+        path.relays = nullptr;
         // At a camera path's first vertex, a non-delta shader choice (whatever
         // its own sample gave) also leaves in a connection direction.
         if (depth == 0 && start.first_vertex && !is_black(path.vertex_beta) &&

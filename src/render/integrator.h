@@ -36,6 +36,8 @@ struct IntegratorSettings {
     const DiffractionConfig* diffraction = nullptr;
     /// Edge connections at irradiance-plane cells, with diffraction.
     Connections connections = Connections::Off;
+    /// RenderSettings::connection_order.
+    int connection_order = 2;
     /// A camera's paths beside its light paths (render/camera_light_paths.h):
     /// they leave the paths the light paths count to them (Off for every
     /// other sensor; light rays do not read it).
@@ -70,6 +72,9 @@ struct PathStart {
     /// Receives what first_vertex's directions carried (part of the
     /// result), for --stats; may be null.
     Spectrum* first_vertex_part = nullptr;
+    /// The sensor point's second-order relays (render/edge_connection.h)
+    /// for a lobe at the first hit, or null.
+    const EdgeConnection* relays = nullptr;
 };
 
 /// Radiance arriving at o along -d (d: unit direction of the first ray).

@@ -48,7 +48,9 @@ EdgeConnection* connections_for(const detail::SceneData& scene, const Integrator
     const glm::ivec2 cell(static_cast<int>(std::floor(r.x)), static_cast<int>(std::floor(r.y)));
     if (cache.render_id != settings.render_id || cache.plane != &plane || cache.cell != cell) {
         const ConnectionBeam beam = connection_beam(settings);
-        cache.connection.prepare(scene, beam, plane.point(vec2(cell) + 0.5f), counters);
+        const bool pairs = settings.connection_order >= 2;
+        cache.connection.prepare(scene, beam, plane.point(vec2(cell) + 0.5f), counters, true,
+                                 pairs);
         // A cell whose centre lies inside a solid (a cell straddling a
         // wall) would get no entries, though its samples outside it are
         // shadowed cells like any: where the centre has no entry and lies
@@ -59,7 +61,7 @@ EdgeConnection* connections_for(const detail::SceneData& scene, const Integrator
             cache.connection.prepare(
                 scene, beam,
                 plane.point(vec2(cell) + vec2(0.25f + 0.5f * (q & 1), 0.25f + 0.5f * (q >> 1))),
-                counters);
+                counters, true, pairs);
         cache.render_id = settings.render_id;
         cache.plane = &plane;
         cache.cell = cell;
@@ -116,9 +118,11 @@ Spectrum IrradiancePlane::sample(const detail::SceneData& scene, const Integrato
         w = square_to_uniform_sphere(u);
         weight = 4.0f * kPi;
     }
+    const EdgeConnection* relays = connection && connection->has_pairs() ? connection : nullptr;
     PathStart start;
     start.specular = false;
     start.pdf = pdf_of(w);
+    start.relays = relays;
     w = glm::normalize(w);
     Spectrum e_paths(0.0f);
     if (start.pdf > 0.0f && !only_connections) {
@@ -140,6 +144,7 @@ Spectrum IrradiancePlane::sample(const detail::SceneData& scene, const Integrato
             cs.specular = false;
             cs.first_emission = false;
             cs.continuation_weight = only_connections ? 1.0f : power_heuristic(pdf_c, pdf_of(wc));
+            cs.relays = relays;
             e_connection = (c / pdf_c) * trace_path(scene, settings, x, wc, rng, counters, dc, cs);
         }
     }

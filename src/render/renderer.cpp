@@ -79,6 +79,7 @@ void resolve(const detail::SceneData& scene, const RenderSettings& settings, Res
                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     check_range("threads", r.threads, 1, 4096);
     check_range("light_lobe_splits", settings.light_lobe_splits, 1, 64);
+    check_range("connection-order", settings.connection_order, 1, 2);
     // Diffraction runs when some material asks for it and the caller did
     // not turn it off; the parameters are checked even when it does not.
     r.diffraction = resolve_diffraction(defaults.diffraction.overridden_by(settings.diffraction));
@@ -172,6 +173,7 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
     integrator.russian_roulette_depth = settings.russian_roulette_depth;
     integrator.strategy = settings.strategy;
     integrator.connections = settings.connections;
+    integrator.connection_order = settings.connection_order;
     // A camera's own paths leave the light paths' to them; only the light
     // paths split at lobes (a light-traced plane does not).
     integrator.light_paths = r.light_paths;

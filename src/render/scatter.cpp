@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "render/diffraction_vertex.h"
+#include "render/edge_connection.h"
 
 namespace fsdiff {
 
@@ -13,9 +14,44 @@ namespace {
 // vertex's next-event estimation there, then `directions` lobe directions
 // (the first into `path`, the others appended to `splits`), each with
 // 1 / directions of the throughput.
-bool scatter_through_lobe(const diffraction::Lobe& lobe, double scale, int directions,
-                          PathState& path, Rng& rng, DiffractionCounters& dc,
-                          VertexLighting* lighting, std::vector<PathState>* splits) {
+// The lobe's continuation drawn from the mixture (1 - kRelayShare) lobe +
+// kRelayShare relays, weighted by the mixture's density.
+bool sample_lobe_or_relay(const diffraction::Lobe& lobe, double scale, const EdgeConnection& relays,
+                          Rng& rng, LobeContinuation& out) {
+    const bool from_relay = rng.uniform() < static_cast<float>(kRelayShare);
+    const double u_select = rng.uniform_double();
+    const glm::dvec2 u(rng.uniform_double(), rng.uniform_double());
+    vec3 d;
+    if (from_relay) {
+        float pdf = 0.0f;
+        if (!relays.sample(u_select, u, d, pdf))
+            return false;
+    } else {
+        const diffraction::LobeSample s = lobe.sample(u_select, u);
+        if (!(s.weight > 0.0))
+            return false;
+        d = glm::normalize(vec3(lobe.to_world(s.xi)));
+    }
+    const glm::dvec3 w(d);
+    const double cos_o = glm::dot(w, lobe.aperture().d);
+    if (!(cos_o > 0.0))
+        return false;
+    const glm::dvec2 xi = lobe.to_xi(w);
+    const double pdf = (1.0 - kRelayShare) * lobe.pdf(xi) * cos_o +
+                       kRelayShare * static_cast<double>(relays.pdf(d));
+    const double g = lobe.eval(xi) * cos_o * scale;
+    if (!(pdf > 0.0) || !(g > 0.0))
+        return false;
+    out.d = d;
+    out.throughput_factor = static_cast<float>(g / pdf);
+    out.pdf = static_cast<float>(pdf);
+    return true;
+}
+
+bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lobe& lobe,
+                          double scale, int directions, PathState& path, Rng& rng,
+                          DiffractionCounters& dc, VertexLighting* lighting,
+                          std::vector<PathState>* splits) {
     const auto t0 = std::chrono::steady_clock::now();
     int attempts = 1;
     const auto exit =
@@ -24,16 +60,40 @@ bool scatter_through_lobe(const diffraction::Lobe& lobe, double scale, int direc
         lighting->at_lobe_exit(
             lobe, LobeExit{exit ? std::optional<vec3>(vec3(*exit)) : std::nullopt, attempts}, scale,
             path);
-    if (!exit) {
+    // A sensor path's first lobe near a pair entry's first edge: the
+    // continuation's mixture with the relays to the pairs' second edges,
+    // from an exit point aimed at the main relay's second edge (the lobe
+    // along its edge is narrower than its exit points' spread, as for a
+    // light at a point; the aimed exit's weight keeps the model's mean,
+    // its lost paths included, so it is drawn even where the lobe's own
+    // exit point was not found).
+    const EdgeConnection* relays = nullptr;
+    thread_local EdgeConnection relay;
+    if (path.relays && directions == 1) {
+        const diffraction::Aperture& ap = lobe.aperture();
+        path.relays->relays(vec3(ap.p), ap.footprint_radius + ap.sigma, vec3(ap.d), relay);
+        if (!relay.empty())
+            relays = &relay;
+    }
+    if (!exit)
         ++dc.no_exit;
+    vec3 x = exit ? vec3(*exit) : vec3(0.0f);
+    if (relays) {
+        const TargetedExit aimed = targeted_exit(lobe, attempts, relays->relay_target(), rng);
+        if (!(aimed.factor > 0.0f))
+            return false;
+        x = aimed.point;
+        path.beta *= aimed.factor;
+        relay.set_point(scene, x);
+    } else if (!exit) {
         return false;
     }
-    const vec3 x(*exit);
     const PathState arriving = path;
     bool any = false;
     for (int i = 0; i < directions; ++i) {
         LobeContinuation next;
-        if (!sample_lobe_direction(lobe, scale / directions, rng, next))
+        if (!(relays ? sample_lobe_or_relay(lobe, scale, *relays, rng, next)
+                     : sample_lobe_direction(lobe, scale / directions, rng, next)))
             continue;
         PathState out = arriving;
         out.beta *= next.throughput_factor;
@@ -86,8 +146,8 @@ bool scatter(const detail::SceneData& scene, const IntegratorSettings& settings,
                                           path.surface_only, lobe, path.beta, rng, *dc);
         if (p_lobe > 0.0) {
             const int directions = splits ? std::max(1, settings.light_lobe_splits) : 1;
-            return scatter_through_lobe(lobe, 1.0 / p_lobe, directions, path, rng, *dc, lighting,
-                                        splits);
+            return scatter_through_lobe(scene, lobe, 1.0 / p_lobe, directions, path, rng, *dc,
+                                        lighting, splits);
         }
     }
     return scatter_at_surface(it, mode, path, rng, lighting);

@@ -32,6 +32,7 @@
 namespace fsdiff {
 
 struct DiffractionCounters;
+class EdgeConnection;
 
 enum class Transport {
     Radiance,    ///< paths from a sensor; beta is dimensionless
@@ -53,6 +54,11 @@ struct PathState {
     /// The throughput a shader choice was made with (before its BSDF
     /// weight), for strategies that leave that vertex in another direction.
     Spectrum vertex_beta{0.0f};
+    /// The second-order relays of the sensor point the path started at
+    /// (render/edge_connection.h), while its next hit is its first: a lobe
+    /// there draws its continuation from the mixture (1 - kRelayShare) lobe
+    /// + kRelayShare relays. Null otherwise.
+    const EdgeConnection* relays = nullptr;
 };
 
 /// A lobe's exit point (diffraction::Lobe::sample_exit_point) and the

@@ -219,3 +219,56 @@ TEST_CASE("edge connections: a camera's, with them and without, the same image",
             CHECK(with_stats.carried_connections == 0.0);
     }
 }
+
+TEST_CASE("edge connections: second order, the same light behind two walls with pairs and without",
+          "[stat][render][diffraction]") {
+    // A cell behind two parallel black walls 12 m apart on a black ground
+    // (a double knife edge: farther apart than a lobe's capsule, 3 R_f =
+    // 9 m), lit only through both top edges, with a beam so wide (lambda =
+    // 1 m, sigma = 1 lambda) that its own paths converge at second order
+    // (max_depth 2), slowly: their relative standard deviation per sample is
+    // about 600. With pairs the cell's directions also aim at the near
+    // wall's top edge and the paths' first lobe draws its continuation from
+    // the mixture with the relays: the mean must not change. (With the
+    // lobe's own density in the place of the mixture's it is 2.5 times higher.)
+    test::SceneBuilder b;
+    const int black = b.material(make_lambert(Spectrum(0.0f)));
+    b.set_diffraction(black);
+    b.box_solid(vec3(-20, 0, -0.1f), vec3(20, 8, 0.1f), black);
+    b.box_solid(vec3(-20, 0, 11.9f), vec3(20, 8, 12.1f), black);
+    b.quad(vec3(-60, 0, -60), vec3(0, 0, 120), vec3(120, 0, 0),
+           b.material(make_lambert(Spectrum(0.0f))));
+    b.point_light(vec3(0, 5, -20), Spectrum(1.0f));
+    b.irradiance_plane("map", {0, 1.5, 40}, {0, 1, 0}, {0, 0, -1}, {8, 8}, {1, 1});
+    b.data().defaults.diffraction.wavelength_m = 1.0;
+    b.data().defaults.diffraction.sigma_wavelengths = 1.0;
+    // The walls are 12 m apart: segments from 2 m on build lobes.
+    b.data().defaults.diffraction.far_field_wavelengths = 2.0;
+    const auto scene = b.build();
+    const auto runs = [&](Connections c, int spp, std::uint64_t seed0, RenderStats* stats) {
+        RunningStats r;
+        for (std::uint64_t k = 0; k < 8; ++k) {
+            RenderSettings s;
+            s.irradiance_plane = "map";
+            s.spp = spp;
+            s.max_depth = 2;
+            s.seed = seed0 + k;
+            s.connections = c;
+            r.add(static_cast<double>(render(*scene, s, k == 0 ? stats : nullptr).at(0, 0, 0)));
+        }
+        return r;
+    };
+    RenderStats pair_stats;
+    const RunningStats pairs = runs(Connections::Mis, 131072, 1, &pair_stats);
+    const RunningStats off = runs(Connections::Off, 8 << 20, 101, nullptr);
+    const TTestResult t = welch_t_test(pairs, off);
+    INFO("with pairs " << pairs.mean() << " +- " << pairs.std_error() << ", without connections "
+                       << off.mean() << " +- " << off.std_error() << " (p = " << t.p_value
+                       << "); connections carried " << pair_stats.carried_connections << " of "
+                       << pair_stats.carried_paths + pair_stats.carried_connections);
+    CHECK(pairs.mean() > 0.0);
+    CHECK(pair_stats.carried_connections > 0.9 * pair_stats.carried_paths);
+    CHECK(t.p_value > 0.01);
+    // Power: a 30 % bias is about four standard errors of the difference.
+    CHECK(std::hypot(pairs.std_error(), off.std_error()) < 0.08 * pairs.mean());
+}

@@ -83,16 +83,51 @@ TEST_CASE("edge connections: a point in the shadow gets the edges it sees lit, a
     CHECK_FALSE(kept.empty());
 }
 
+namespace {
+
+// The density pdf() at c's point is integrated over the sphere by adaptive
+// quadrature (independent of the sampler): it must integrate to 1 (the
+// solid-angle Jacobian s^2 / |n . w| and the truncations' normalisation),
+// and the means of smooth functions of the direction under sample() must
+// equal their integrals against pdf(). (A cell-by-cell chi-square is not
+// used: the density is discontinuous at the edge's ends and at h = 0, and
+// a cell whose sliver of support falls between all quadrature nodes reads
+// as 0 while samples land there.)
+void check_density(const EdgeConnection& c) {
+    const auto density = [&](const vec3& w) { return static_cast<double>(c.pdf(w)); };
+    const double integral = integrate_sphere(density, 128, 256);
+    INFO(c.size() << " entries, integral of pdf " << integral);
+    // Quadrature of a density with edges: measured within 0.05 %.
+    CHECK(std::abs(integral - 1.0) < 3e-3);
+    const std::function<double(const vec3&)> tests[] = {
+        [](const vec3& w) { return sqr(1.0 + static_cast<double>(w.y)); },
+        [](const vec3& w) { return std::exp(2.0 * static_cast<double>(w.x + w.z)); },
+    };
+    for (const auto& h : tests) {
+        const double expected =
+            integrate_sphere([&](const vec3& w) { return h(w) * density(w); }, 128, 256);
+        RunningStats mean;
+        for (int i = 0; i < 100000; ++i) {
+            Rng rng(11, static_cast<std::uint64_t>(i));
+            vec3 w;
+            float pdf = 0;
+            const double u0 = rng.uniform_double();
+            const glm::dvec2 u(rng.uniform_double(), rng.uniform_double());
+            const bool ok = c.sample(u0, u, w, pdf);
+            if (ok) {
+                CHECK(std::abs(static_cast<double>(pdf) / density(w) - 1.0) < 1e-5);
+            }
+            mean.add(ok ? h(w) : 0.0);
+        }
+        INFO("mean " << mean.mean() << " +- " << mean.std_error() << ", integral " << expected);
+        CHECK(std::abs(mean.mean() - expected) < 4.0 * mean.std_error() + 3e-3 * expected);
+    }
+}
+
+}  // namespace
+
 TEST_CASE("edge connections: sample() draws directions with density pdf()",
           "[stat][render][diffraction]") {
-    // The density pdf() is integrated over the sphere by adaptive quadrature
-    // (independent of the sampler): it must integrate to 1 (the solid-angle
-    // Jacobian s^2 / |n . w| and the truncations' normalisation), and the
-    // means of smooth functions of the direction under sample() must equal
-    // their integrals against pdf(). (A cell-by-cell chi-square is not
-    // used: the density is discontinuous at the edge's ends and at h = 0,
-    // and a cell whose sliver of support falls between all quadrature nodes
-    // reads as 0 while samples land there.)
     const auto scene = building();
     // Lit points (their entries kept), and one in the shadow 2.3 m from its
     // boundary, where the front-left edge's entry has a forward component
@@ -105,34 +140,42 @@ TEST_CASE("edge connections: sample() draws directions with density pdf()",
         c.prepare(scene->data(), broad_beam(), x, rays, /*skip_seen_lights=*/false);
         REQUIRE_FALSE(c.empty());
         c.set_point(scene->data(), x);
-        const auto density = [&](const vec3& w) { return static_cast<double>(c.pdf(w)); };
-        const double integral = integrate_sphere(density, 128, 256);
-        INFO("point " << x.x << ", " << x.y << ", " << x.z << ": " << c.size()
-                      << " entries, integral of pdf " << integral);
-        // Quadrature of a density with edges: measured within 0.05 %.
-        CHECK(std::abs(integral - 1.0) < 3e-3);
-        const std::function<double(const vec3&)> tests[] = {
-            [](const vec3& w) { return sqr(1.0 + static_cast<double>(w.y)); },
-            [](const vec3& w) { return std::exp(2.0 * static_cast<double>(w.x + w.z)); },
-        };
-        for (const auto& h : tests) {
-            const double expected =
-                integrate_sphere([&](const vec3& w) { return h(w) * density(w); }, 128, 256);
-            RunningStats mean;
-            for (int i = 0; i < 100000; ++i) {
-                Rng rng(11, static_cast<std::uint64_t>(i));
-                vec3 w;
-                float pdf = 0;
-                const double u0 = rng.uniform_double();
-                const glm::dvec2 u(rng.uniform_double(), rng.uniform_double());
-                const bool ok = c.sample(u0, u, w, pdf);
-                if (ok) {
-                    CHECK(std::abs(static_cast<double>(pdf) / density(w) - 1.0) < 1e-5);
-                }
-                mean.add(ok ? h(w) : 0.0);
-            }
-            INFO("mean " << mean.mean() << " +- " << mean.std_error() << ", integral " << expected);
-            CHECK(std::abs(mean.mean() - expected) < 4.0 * mean.std_error() + 3e-3 * expected);
-        }
+        INFO("point " << x.x << ", " << x.y << ", " << x.z);
+        check_density(c);
     }
+}
+
+TEST_CASE("edge connections: pairs behind a building, and their relays' density",
+          "[stat][render][diffraction]") {
+    const auto scene = building();
+    // Straight behind the building no edge connects at first order; over
+    // the roof and round both sides, pairs of edges do (and below it: the
+    // building floats).
+    const vec3 x0(0, 1.5f, 20);
+    RayCounters rays;
+    EdgeConnection c;
+    c.prepare(scene->data(), broad_beam(), x0, rays, true, /*pairs=*/false);
+    CHECK(c.empty());
+    c.prepare(scene->data(), broad_beam(), x0, rays, true, /*pairs=*/true);
+    INFO(c.pairs() << " pairs of " << c.size() << " entries");
+    CHECK(c.pairs() >= 3);
+    CHECK(c.pairs() == c.size());
+    // A point with a first-order entry gets no pairs.
+    EdgeConnection side;
+    side.prepare(scene->data(), broad_beam(), vec3(-14, 1.5f, 17), rays, true, true);
+    CHECK_FALSE(side.empty());
+    CHECK_FALSE(side.has_pairs());
+    // A lobe of the cell's beam on the back wall 2 m below its top edge: the
+    // relays towards the front-top edge, from an exit point just above the
+    // back-top edge. Their density: as any proposal's.
+    const vec3 p(0.5f, 13, 5);
+    EdgeConnection relays;
+    c.relays(p, 4.0, glm::normalize(p - x0), relays);
+    REQUIRE_FALSE(relays.empty());
+    const vec3 exit(0.4f, 15.2f, 5.05f);
+    relays.set_point(scene->data(), exit);
+    check_density(relays);
+    // Far from every pair's first edge, none.
+    c.relays(vec3(0, 7.5f, 5), 2.0, glm::normalize(vec3(0, 7.5f, 5) - x0), relays);
+    CHECK(relays.empty());
 }
