@@ -96,7 +96,9 @@ struct DiffractionStats {
     std::uint64_t lobe_edges = 0;         ///< edge pieces summed over lobes
     double quality_sum = 0;               ///< sum of Q over lobes
     std::uint64_t diffracted = 0;         ///< paths continued through a lobe
-    std::uint64_t no_exit_point = 0;      ///< lobe chosen but no exit point found
+    std::uint64_t no_exit_point = 0;      ///< lobe chosen, no exit point found: the path ends
+    /// continuations drawn from second-order relays (edge connections)
+    std::uint64_t relayed = 0;
     double query_seconds = 0, build_seconds = 0, eval_seconds = 0;
 };
 

@@ -34,7 +34,8 @@ std::string render_stats_json(const RenderStats& s, const std::string& scene_nam
                       {"mean_edges", static_cast<double>(d.lobe_edges) / lobes},
                       {"mean_quality", d.quality_sum / lobes},
                       {"diffracted_paths", d.diffracted},
-                      {"no_exit_point", d.no_exit_point}};
+                      {"no_exit_point", d.no_exit_point},
+                      {"relayed_continuations", d.relayed}};
         j["lobe_seconds"] = {{"footprint_query", d.query_seconds},
                              {"construction", d.build_seconds},
                              {"eval_and_sample", d.eval_seconds}};

@@ -66,6 +66,7 @@ void DiffractionCounters::add_to(DiffractionStats& s) const {
     s.quality_sum += quality_sum;
     s.diffracted += diffracted;
     s.no_exit_point += no_exit;
+    s.relayed += relayed;
     s.query_seconds += query_seconds;
     s.build_seconds += build_seconds;
     s.eval_seconds += eval_seconds;

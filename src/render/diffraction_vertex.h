@@ -53,7 +53,8 @@ DiffractionConfig resolve_diffraction(const DiffractionParameters& parameters);
 
 /// Per-thread counters, summed into DiffractionStats.
 struct DiffractionCounters {
-    std::uint64_t queries = 0, skips = 0, lobes = 0, edges = 0, diffracted = 0, no_exit = 0;
+    std::uint64_t queries = 0, skips = 0, lobes = 0, edges = 0, diffracted = 0, no_exit = 0,
+                  relayed = 0;
     double quality_sum = 0;
     double query_seconds = 0, build_seconds = 0, eval_seconds = 0;
     void add_to(DiffractionStats& s) const;

@@ -162,7 +162,7 @@ bool place(const DiffractingEdge& edge, int face, const Source& light, const dve
 bool aim_at_cone(const DiffractingEdge& edge, const dvec3& u1, const dvec3& d, const dvec3& x,
                  const ConnectionBeam& beam, Placement& p) {
     const double c = glm::dot(d, u1);
-    double t = p.t_star, slope = 0;
+    double t = p.t_star, slope = 0, residual = 1.0;
     for (int i = 0; i < 12; ++i) {
         const dvec3 v = edge.a + t * edge.u - x;
         const double r = glm::length(v);
@@ -175,11 +175,16 @@ bool aim_at_cone(const DiffractingEdge& edge, const dvec3& u1, const dvec3& d, c
             return false;
         const double step = f / slope;
         t = std::clamp(t - step, -edge.length, 2.0 * edge.length);
+        residual = std::abs(f);
         if (std::abs(step) < 1e-9 * (edge.length + 1.0))
             break;
     }
-    const double gamma =
-        std::max(0.6 / (beam.k * beam.sigma * std::abs(slope)), 1e-9 * (edge.length + 1.0));
+    // Newton stopped away from the cone (it misses the edge's line near
+    // the edge): no placement.
+    const double half_width = 0.6 / (beam.k * beam.sigma);
+    if (!(residual < 4.0 * half_width))
+        return false;
+    const double gamma = std::max(half_width / std::abs(slope), 1e-9 * (edge.length + 1.0));
     if (!p.along[0].init(t, gamma, 0.0, edge.length) ||
         !p.along[1].init(t, kConnectionWideScale * gamma, 0.0, edge.length))
         return false;
@@ -607,6 +612,13 @@ bool EdgeConnection::sample(double u_entry, glm::dvec2 u, vec3& w, float& pdf) c
     w = vec3(to / len);
     pdf = this->pdf(w);
     return pdf > 0.0f;
+}
+
+bool EdgeConnection::placed() const {
+    for (const Placed& p : placed_)
+        if (p.valid)
+            return true;
+    return false;
 }
 
 float EdgeConnection::pdf(const vec3& w) const {

@@ -69,14 +69,15 @@
 // corners of a block), prepare() also lists (light, e1, e2) entries: e1 a
 // silhouette seen from x0, e2 one seen from e1's side, and the path
 // x0 -> q1 -> q2 -> y stationary on both edges (alternating the closed form
-// of one edge, four rounds), its three segments unblocked. Such an entry
+// of one edge, four rounds; q1 clamped to e1, q2 within 5 % of e2's length
+// of it), its three segments unblocked. Such an entry
 // draws the first direction as a first-order entry of e1 whose light is a
 // point just off e2 at q2 (fixed by x0). At the first lobe of a path from
 // the point (whichever strategy drew its direction), relays() gives the
 // first-order proposal, at the lobe's exit point, of the entries' second
-// edges whose first edge passes within the lobe's footprint; the lobe's
-// continuation is drawn from the mixture (1 - kRelayShare) lobe +
-// kRelayShare relays, with the mixture's density (render/scatter.cpp).
+// edges whose first edge passes within R_f + sigma of the lobe's beam
+// point; the lobe's continuation is drawn from the mixture (1 - kRelayShare)
+// lobe + kRelayShare relays, with the mixture's density (render/scatter.cpp).
 // Pairs are listed only for a light no first-order entry of the point
 // reaches; their weights are those of two first-order edges in a row,
 //   w = 1 / (r1 r2 r3 (r1 + r2 + r3) prod_i sin^2(beta_i) (delta_i^2 + delta0^2)).
@@ -159,6 +160,9 @@ class EdgeConnection {
     /// The proposal's density per unit solid angle of direction w (unit) at
     /// the point.
     float pdf(const vec3& w) const;
+    /// Whether some entry has a placement at the point (else sample() always
+    /// fails and pdf() is 0).
+    bool placed() const;
 
     /// Whether some entry is a pair's (second order).
     bool has_pairs() const { return pairs_ > 0; }

@@ -10,12 +10,12 @@ namespace fsdiff {
 
 namespace {
 
-// Through the lobe taken with probability 1 / scale: an exit point, the
-// vertex's next-event estimation there, then `directions` lobe directions
-// (the first into `path`, the others appended to `splits`), each with
-// 1 / directions of the throughput.
 // The lobe's continuation drawn from the mixture (1 - kRelayShare) lobe +
-// kRelayShare relays, weighted by the mixture's density.
+// kRelayShare relays, weighted by the mixture's density. Its `pdf` (for
+// MIS against light sampling where the ray meets an emitter) is the lobe's
+// own, as the lobe's next-event estimation weighs itself with (the two
+// weights must sum to 1; the mixture's density is positive wherever the
+// lobe's is).
 bool sample_lobe_or_relay(const diffraction::Lobe& lobe, double scale, const EdgeConnection& relays,
                           Rng& rng, LobeContinuation& out) {
     const bool from_relay = rng.uniform() < static_cast<float>(kRelayShare);
@@ -44,9 +44,14 @@ bool sample_lobe_or_relay(const diffraction::Lobe& lobe, double scale, const Edg
         return false;
     out.d = d;
     out.throughput_factor = static_cast<float>(g / pdf);
-    out.pdf = static_cast<float>(pdf);
+    out.pdf = static_cast<float>(lobe.pdf(xi) * cos_o);
     return true;
 }
+
+// Through the lobe taken with probability 1 / scale: an exit point, the
+// vertex's next-event estimation there, then `directions` lobe directions
+// (the first into `path`, the others appended to `splits`), each with
+// 1 / directions of the throughput.
 
 bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lobe& lobe,
                           double scale, int directions, PathState& path, Rng& rng,
@@ -75,8 +80,6 @@ bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lob
         if (!relay.empty())
             relays = &relay;
     }
-    if (!exit)
-        ++dc.no_exit;
     vec3 x = exit ? vec3(*exit) : vec3(0.0f);
     if (relays) {
         const TargetedExit aimed = targeted_exit(lobe, attempts, relays->relay_target(), rng);
@@ -85,7 +88,13 @@ bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lob
         x = aimed.point;
         path.beta *= aimed.factor;
         relay.set_point(scene, x);
+        // No relay placed there: the lobe's own sampling alone.
+        if (relay.placed())
+            ++dc.relayed;
+        else
+            relays = nullptr;
     } else if (!exit) {
+        ++dc.no_exit;
         return false;
     }
     const PathState arriving = path;

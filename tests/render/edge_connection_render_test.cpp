@@ -268,6 +268,7 @@ TEST_CASE("edge connections: second order, the same light behind two walls with 
                        << pair_stats.carried_paths + pair_stats.carried_connections);
     CHECK(pairs.mean() > 0.0);
     CHECK(pair_stats.carried_connections > 0.9 * pair_stats.carried_paths);
+    CHECK(pair_stats.diffraction_stats.relayed > 0);
     CHECK(t.p_value > 0.01);
     // Power: a 30 % bias is about four standard errors of the difference.
     CHECK(std::hypot(pairs.std_error(), off.std_error()) < 0.08 * pairs.mean());
