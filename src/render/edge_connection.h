@@ -107,8 +107,12 @@ constexpr double kConnectionForwardShare = 0.5;
 /// delta0 of the entries' weights, rad.
 constexpr double kConnectionDeflectionFloor = 0.05;
 /// The share of the continuation at a point's paths' first lobe drawn from
-/// its relays (where it has any near that lobe).
-constexpr double kRelayShare = 0.5;
+/// its relays (where it has any near that lobe); the rest is the lobe's own
+/// sampling, so that no continuation's weight exceeds ten times the lobe's
+/// own. Behind the street canyon's blocks (64 paths, σ = 5 λ) the median
+/// seed-to-seed difference was 5.7, 4.2, 3.6 and 3.5 dB at 0.5, 0.75, 0.9
+/// and 0.97.
+constexpr double kRelayShare = 0.9;
 
 /// The beam's parameters the proposal needs (from DiffractionConfig).
 struct ConnectionBeam {

@@ -230,7 +230,7 @@ TEST_CASE("edge connections: second order, the same light behind two walls with 
     // about 600. With pairs the cell's directions also aim at the near
     // wall's top edge and the paths' first lobe draws its continuation from
     // the mixture with the relays: the mean must not change. (With the
-    // lobe's own density in the place of the mixture's it is 2.5 times higher.)
+    // lobe's own density in the place of the mixture's it is 3.6 times higher.)
     test::SceneBuilder b;
     const int black = b.material(make_lambert(Spectrum(0.0f)));
     b.set_diffraction(black);
