@@ -273,3 +273,58 @@ TEST_CASE("edge connections: second order, the same light behind two walls with 
     // Power: a 30 % bias is about four standard errors of the difference.
     CHECK(std::hypot(pairs.std_error(), off.std_error()) < 0.08 * pairs.mean());
 }
+
+TEST_CASE("edge connections: relays keep the MIS of a lobe's light sampling against emitters",
+          "[stat][render][diffraction]") {
+    // The two walls again, with an emitting strip along the near face of
+    // the far wall, just below its top edge, where the relays of the first
+    // lobe (at the near wall's top edge, towards a faint point light beyond
+    // the far wall that gives the cell its pairs) aim. The strip's light
+    // reaches the cell at first order, by the first lobe's light sampling and
+    // by its continuations that meet the strip, combined by the power
+    // heuristic; with relays those continuations are drawn from the
+    // mixture. With MIS and with the continuations alone (BSDF sampling
+    // only: no MIS weight) the mean must be the same. (With the mixture's
+    // density in the continuation's MIS weight instead of the lobe's, as a
+    // first version had, it is 45 % low.)
+    test::SceneBuilder b;
+    const int black = b.material(make_lambert(Spectrum(0.0f)));
+    b.set_diffraction(black);
+    b.box_solid(vec3(-20, 0, -0.1f), vec3(20, 8, 0.1f), black);
+    b.box_solid(vec3(-20, 0, 11.9f), vec3(20, 8, 12.1f), black);
+    b.quad(vec3(-60, 0, -60), vec3(0, 0, 120), vec3(120, 0, 0),
+           b.material(make_lambert(Spectrum(0.0f))));
+    const int emitter = b.material(make_lambert(Spectrum(0.0f)), Spectrum(1.0f));
+    b.quad(vec3(-19, 5.9f, 0.15f), vec3(38, 0, 0), vec3(0, 2, 0), emitter);  // normal +z
+    b.point_light(vec3(0, 5, -20), Spectrum(1e-6f));
+    b.irradiance_plane("map", {0, 1.5, 40}, {0, 1, 0}, {0, 0, -1}, {8, 8}, {1, 1});
+    b.data().defaults.diffraction.wavelength_m = 1.0;
+    b.data().defaults.diffraction.sigma_wavelengths = 1.0;
+    b.data().defaults.diffraction.far_field_wavelengths = 2.0;
+    const auto scene = b.build();
+    const auto runs = [&](Strategy strategy, std::uint64_t seed0, RenderStats* stats) {
+        RunningStats r;
+        for (std::uint64_t k = 0; k < 8; ++k) {
+            RenderSettings s;
+            s.irradiance_plane = "map";
+            s.spp = 16384;
+            s.max_depth = 2;
+            s.seed = seed0 + k;
+            s.connections = Connections::Mis;
+            s.strategy = strategy;
+            r.add(static_cast<double>(render(*scene, s, k == 0 ? stats : nullptr).at(0, 0, 0)));
+        }
+        return r;
+    };
+    RenderStats mis_stats;
+    const RunningStats mis = runs(Strategy::Mis, 1, &mis_stats);
+    const RunningStats bsdf = runs(Strategy::BsdfOnly, 101, nullptr);
+    const TTestResult t = welch_t_test(mis, bsdf);
+    INFO("MIS " << mis.mean() << " +- " << mis.std_error() << ", continuations alone "
+                << bsdf.mean() << " +- " << bsdf.std_error() << " (p = " << t.p_value
+                << "); relayed continuations " << mis_stats.diffraction_stats.relayed);
+    CHECK(mis_stats.diffraction_stats.relayed > 0);
+    CHECK(bsdf.mean() > 0.0);
+    CHECK(t.p_value > 0.01);
+    CHECK(std::hypot(mis.std_error(), bsdf.std_error()) < 0.1 * bsdf.mean());
+}
