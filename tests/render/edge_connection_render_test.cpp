@@ -222,28 +222,16 @@ TEST_CASE("edge connections: a camera's, with them and without, the same image",
 
 TEST_CASE("edge connections: second order, the same light behind two walls with pairs and without",
           "[stat][render][diffraction]") {
-    // A cell behind two parallel black walls 12 m apart on a black ground
-    // (a double knife edge: farther apart than a lobe's capsule, 3 R_f =
-    // 9 m), lit only through both top edges, with a beam so wide (lambda =
-    // 1 m, sigma = 1 lambda) that its own paths converge at second order
-    // (max_depth 2), slowly: their relative standard deviation per sample is
-    // about 600. With pairs the cell's directions also aim at the near
+    // A cell behind two walls 12 m apart (test::add_two_walls: a double
+    // knife edge), lit only through both top edges, with a beam so wide
+    // that its own paths converge at second order (max_depth 2), slowly: their relative standard
+    // deviation per sample is about 600. With pairs the cell's directions also aim at the near
     // wall's top edge and the paths' first lobe draws its continuation from
     // the mixture with the relays: the mean must not change. (With the
     // lobe's own density in the place of the mixture's it is 3.6 times higher.)
     test::SceneBuilder b;
-    const int black = b.material(make_lambert(Spectrum(0.0f)));
-    b.set_diffraction(black);
-    b.box_solid(vec3(-20, 0, -0.1f), vec3(20, 8, 0.1f), black);
-    b.box_solid(vec3(-20, 0, 11.9f), vec3(20, 8, 12.1f), black);
-    b.quad(vec3(-60, 0, -60), vec3(0, 0, 120), vec3(120, 0, 0),
-           b.material(make_lambert(Spectrum(0.0f))));
+    test::add_two_walls(b);
     b.point_light(vec3(0, 5, -20), Spectrum(1.0f));
-    b.irradiance_plane("map", {0, 1.5, 40}, {0, 1, 0}, {0, 0, -1}, {8, 8}, {1, 1});
-    b.data().defaults.diffraction.wavelength_m = 1.0;
-    b.data().defaults.diffraction.sigma_wavelengths = 1.0;
-    // The walls are 12 m apart: segments from 2 m on build lobes.
-    b.data().defaults.diffraction.far_field_wavelengths = 2.0;
     const auto scene = b.build();
     const auto runs = [&](Connections c, int spp, std::uint64_t seed0, RenderStats* stats) {
         RunningStats r;
@@ -288,19 +276,10 @@ TEST_CASE("edge connections: relays keep the MIS of a lobe's light sampling agai
     // density in the continuation's MIS weight instead of the lobe's, as a
     // first version had, it is 45 % low.)
     test::SceneBuilder b;
-    const int black = b.material(make_lambert(Spectrum(0.0f)));
-    b.set_diffraction(black);
-    b.box_solid(vec3(-20, 0, -0.1f), vec3(20, 8, 0.1f), black);
-    b.box_solid(vec3(-20, 0, 11.9f), vec3(20, 8, 12.1f), black);
-    b.quad(vec3(-60, 0, -60), vec3(0, 0, 120), vec3(120, 0, 0),
-           b.material(make_lambert(Spectrum(0.0f))));
+    test::add_two_walls(b);
     const int emitter = b.material(make_lambert(Spectrum(0.0f)), Spectrum(1.0f));
     b.quad(vec3(-19, 5.9f, 0.15f), vec3(38, 0, 0), vec3(0, 2, 0), emitter);  // normal +z
     b.point_light(vec3(0, 5, -20), Spectrum(1e-6f));
-    b.irradiance_plane("map", {0, 1.5, 40}, {0, 1, 0}, {0, 0, -1}, {8, 8}, {1, 1});
-    b.data().defaults.diffraction.wavelength_m = 1.0;
-    b.data().defaults.diffraction.sigma_wavelengths = 1.0;
-    b.data().defaults.diffraction.far_field_wavelengths = 2.0;
     const auto scene = b.build();
     const auto runs = [&](Strategy strategy, std::uint64_t seed0, RenderStats* stats) {
         RunningStats r;
