@@ -87,6 +87,23 @@ Source point_source(const dvec3& position) {
     return {position, dvec3(0.0), false, true};
 }
 
+// Where along the edge's line (t from edge.a) the path from x to the
+// source through it is stationary (the closed form of place()).
+double stationary_along(const DiffractingEdge& edge, const dvec3& x, const Source& source) {
+    const dvec3 rel = x - edge.a;
+    const double z_x = glm::dot(rel, edge.u);
+    const double rho_x = glm::length(rel - z_x * edge.u);
+    if (source.at_infinity) {
+        const double c = glm::dot(source.direction, edge.u);
+        const double s = std::sqrt(std::max(0.0, 1.0 - c * c));
+        return s > 1e-6 ? z_x - rho_x * c / s : z_x;
+    }
+    const dvec3 ry = source.position - edge.a;
+    const double z_y = glm::dot(ry, edge.u);
+    const double rho_y = glm::length(ry - z_y * edge.u);
+    return rho_x + rho_y > 0.0 ? (rho_x * z_y + rho_y * z_x) / (rho_x + rho_y) : z_x;
+}
+
 bool place(const DiffractingEdge& edge, int face, const Source& light, const dvec3& x,
            const ConnectionBeam& beam, Placement& p) {
     p.a = edge.a;
@@ -100,19 +117,10 @@ bool place(const DiffractingEdge& edge, int face, const Source& light, const dve
     if (!(rho_x > 1e-9))
         return false;
     p.at_infinity = light.at_infinity;
-    if (light.at_infinity) {
-        const dvec3 l(light.direction);
-        const double c = glm::dot(l, p.u);
-        const double s = std::sqrt(std::max(0.0, 1.0 - c * c));
-        if (!(s > 1e-6))
-            return false;
-        p.t_star = z_x - rho_x * c / s;
-    } else {
-        const dvec3 ry = dvec3(light.position) - p.a;
-        const double z_y = glm::dot(ry, p.u);
-        const double rho_y = glm::length(ry - z_y * p.u);
-        p.t_star = (rho_x * z_y + rho_y * z_x) / (rho_x + rho_y);
-    }
+    // A light travelling along the edge has no stationary point on it.
+    if (light.at_infinity && !(std::abs(glm::dot(light.direction, p.u)) < std::sqrt(1.0 - 1e-12)))
+        return false;
+    p.t_star = stationary_along(edge, x, light);
     p.e = p.a + p.t_star * p.u;
     p.r_xe = glm::length(x - p.e);
     p.sin_beta = rho_x / p.r_xe;
@@ -287,23 +295,6 @@ vec3 off_edge(const DiffractingEdge& edge, const Placement& p, const ConnectionB
     return vec3(off_edge_at(edge, p.e, beam));
 }
 
-// Where along the edge's line (t from edge.a) the path from x to the
-// source through it is stationary (the closed form of place()).
-double stationary_along(const DiffractingEdge& edge, const dvec3& x, const Source& source) {
-    const dvec3 rel = x - edge.a;
-    const double z_x = glm::dot(rel, edge.u);
-    const double rho_x = glm::length(rel - z_x * edge.u);
-    if (source.at_infinity) {
-        const double c = glm::dot(source.direction, edge.u);
-        const double s = std::sqrt(std::max(0.0, 1.0 - c * c));
-        return s > 1e-6 ? z_x - rho_x * c / s : z_x;
-    }
-    const dvec3 ry = source.position - edge.a;
-    const double z_y = glm::dot(ry, edge.u);
-    const double rho_y = glm::length(ry - z_y * edge.u);
-    return rho_x + rho_y > 0.0 ? (rho_x * z_y + rho_y * z_x) / (rho_x + rho_y) : z_x;
-}
-
 // Sine of the angle between the edge and the unit direction w.
 double sin_to_edge(const DiffractingEdge& edge, const dvec3& w) {
     const double c = glm::dot(w, edge.u);
@@ -433,6 +424,13 @@ void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBea
         for (std::size_t i = first; i < entries_.size(); ++i)
             entries_[i].probability *= static_cast<double>(pmf) / sum;
     }
+    normalise();
+}
+
+void EdgeConnection::normalise() {
+    cdf_.clear();
+    if (entries_.empty())
+        return;
     double total = 0;
     for (const Entry& e : entries_)
         total += e.probability;
@@ -442,8 +440,7 @@ void EdgeConnection::prepare(const detail::SceneData& scene, const ConnectionBea
         e.probability /= total;
         cdf_.push_back(cdf_.back() + e.probability);
     }
-    if (!entries_.empty())
-        cdf_.back() = 1.0;
+    cdf_.back() = 1.0;
 }
 
 double EdgeConnection::add_pairs(const detail::SceneData& scene, std::size_t l,
@@ -451,10 +448,14 @@ double EdgeConnection::add_pairs(const detail::SceneData& scene, std::size_t l,
     const Source y = source_of(*scene.lights[l]);
     const dvec3 x = point_;
     const auto& edges = scene.diffracting_edges;
-    // The edges the light can light at all: a silhouette seen from it.
-    const auto lit_face = [&](const DiffractingEdge& e) {
-        return silhouette_face(e, y.at_infinity ? e.a - 1e6 * y.direction : y.position);
-    };
+    // The edges the light can light at all: a silhouette seen from it
+    // (once per light, not per pair).
+    thread_local std::vector<char> lit_edge;
+    lit_edge.resize(edges.size());
+    for (std::size_t j = 0; j < edges.size(); ++j) {
+        const DiffractingEdge& e = edges[j];
+        lit_edge[j] = silhouette_face(e, y.at_infinity ? e.a - 1e6 * y.direction : y.position) >= 0;
+    }
     const double floor2 = kConnectionDeflectionFloor * kConnectionDeflectionFloor;
     const std::size_t first = entries_.size();
     double sum = 0;
@@ -465,7 +466,7 @@ double EdgeConnection::add_pairs(const detail::SceneData& scene, std::size_t l,
             continue;
         for (std::size_t j2 = 0; j2 < edges.size(); ++j2) {
             const DiffractingEdge& e2 = edges[j2];
-            if (j2 == j1 || lit_face(e2) < 0)
+            if (j2 == j1 || !lit_edge[j2])
                 continue;
             // The path x -> q1 -> q2 -> y stationary on both edges: each
             // edge's closed form given the other's point, in turn.
@@ -536,27 +537,19 @@ void EdgeConnection::relays(const vec3& p, double reach, const vec3& d, EdgeConn
     out.edges_ = edges_;
     out.beam_dir_ = dvec3(d);
     const dvec3 pd(p);
-    double total = 0, best = 0;
+    double best = 0;
     for (const Entry& e : entries_) {
         if (e.via == kNoEdge || !(distance_to_edge((*edges_)[e.edge], pd) <= reach))
             continue;
         Entry relay{e.via, e.light, e.via_face, e.probability};
         relay.cone_edge = e.edge;
         out.entries_.push_back(relay);
-        total += e.probability;
         if (e.probability > best) {
             best = e.probability;
             out.target_ = e.source;
         }
     }
-    if (out.entries_.empty())
-        return;
-    out.cdf_.push_back(0.0);
-    for (Entry& e : out.entries_) {
-        e.probability /= total;
-        out.cdf_.push_back(out.cdf_.back() + e.probability);
-    }
-    out.cdf_.back() = 1.0;
+    out.normalise();
 }
 
 struct EdgeConnection::Placed {

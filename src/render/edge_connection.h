@@ -204,6 +204,8 @@ class EdgeConnection {
     /// Appends light `light`'s pair entries (their weights w as
     /// probabilities, for prepare() to normalise); returns the sum of w.
     double add_pairs(const detail::SceneData& scene, std::size_t light, RayCounters& counters);
+    /// Entries' probabilities to sum 1, and their cdf.
+    void normalise();
     struct Placed;  // an entry's placement at the point (edge_connection.cpp)
     std::vector<Entry> entries_;
     std::vector<double> cdf_;
