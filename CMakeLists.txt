@@ -185,6 +185,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/support/cli_runner.cpp
       tests/support/fraunhofer_reference.cpp
       tests/support/gauss_legendre.cpp
+      tests/unit/pixel_positions_test.cpp
       tests/unit/rng_test.cpp
       tests/unit/warp_test.cpp
       tests/unit/targeted_exit_test.cpp

@@ -227,7 +227,8 @@ bool aim_at_cone(const DiffractingEdge& edge, const dvec3& u1, const dvec3& d, c
 double area_density(const Placement& p, double t, double h) {
     if (!(t >= 0.0 && t <= p.length && h >= 0.0 && h <= p.h_max))
         return 0.0;
-    const double pdf_t = 0.5 * (p.along[0].pdf(t) + p.along[1].pdf(t));
+    const double pdf_t =
+        (1.0 - kConnectionWideShare) * p.along[0].pdf(t) + kConnectionWideShare * p.along[1].pdf(t);
     const double pdf_h = std::exp(-h / p.h_scale) / (p.h_scale * p.h_mass);
     return pdf_t * pdf_h;
 }
@@ -594,8 +595,10 @@ bool EdgeConnection::sample(double u_entry, glm::dvec2 u, vec3& w, float& pdf) c
         pdf = this->pdf(w);
         return pdf > 0.0f;
     }
-    const int c = u.x < 0.5 ? 0 : 1;  // the narrow or the wide Cauchy, 1/2 each
-    const double uc = c == 0 ? 2.0 * u.x : 2.0 * u.x - 1.0;
+    // The narrow or the wide Cauchy (share kConnectionWideShare).
+    constexpr double narrow = 1.0 - kConnectionWideShare;
+    const int c = u.x < narrow ? 0 : 1;
+    const double uc = c == 0 ? u.x / narrow : (u.x - narrow) / kConnectionWideShare;
     const double t = p.along[c].sample(uc);
     const double h = -p.h_scale * std::log1p(-u.y * p.h_mass);
     const dvec3 to = p.a + t * p.u + h * p.m - point_;

@@ -19,8 +19,9 @@
 // footprint on the edge (sigma / sin(beta) long) holds a point from which
 // the light lies on the beam's cone, w_exit = 2 sigma r_xe / (sin(beta)
 // (r_xe + r_ey)) around t*. The proposal draws t from a Cauchy density
-// centred on t* with scale hypot(dt, w_exit) / 2 (half the time; else
-// kConnectionWideScale times wider), truncated to the edge, and a distance
+// centred on t* with scale hypot(dt, w_exit) / 2 (share
+// 1 - kConnectionWideShare; else kConnectionWideScale times wider),
+// truncated to the edge, and a distance
 // h from the edge into the face x sees (measured in the face), exponential
 // with scale kConnectionDepthSigmas sigma / f, truncated to h <= R_f / f,
 // f = max(sqrt(1 - (m . d*)^2), 0.05) (d* the direction from x to the
@@ -97,10 +98,16 @@ namespace fsdiff {
 /// Scale of the proposal's distance from the edge, in beam sigmas across
 /// the beam (in the face: divided by the foreshortening f).
 constexpr double kConnectionDepthSigmas = 1.0;
-/// The proposal along the edge is a mixture, 1/2 each, of Cauchy densities
-/// of scale dt / 2 and this many times wider (defensive: the lobe's
-/// along-edge profile is only estimated).
+/// The proposal along the edge is a mixture of Cauchy densities of scale
+/// dt / 2 and this many times wider (defensive: the lobe's along-edge
+/// profile is only estimated) ...
 constexpr double kConnectionWideScale = 10.0;
+/// ... the wide one with this share. At the street canyon's first-order
+/// cells the draws more than 0.03 off the cone (half of them at a share
+/// of 1/2) carried 2 % of the light; at 0.5 / 0.2 / 0.1 / 0.05 / 0.02 the
+/// median seed-to-seed difference of the cells at -80 to -100 dB was
+/// 1.17 / 0.91 / 0.87 / 0.93 / 0.96 dB (64 paths, sigma = 5 lambda).
+constexpr double kConnectionWideShare = 0.1;
 /// The share of an entry's draws that go to its forward component (where
 /// it has one, edge_connection.cpp place_forward).
 constexpr double kConnectionForwardShare = 0.5;

@@ -7,6 +7,8 @@
 #include <array>
 #include <vector>
 
+#include "core/pixel_positions.h"
+
 namespace fsdiff {
 
 namespace {
@@ -48,10 +50,11 @@ struct TileGrid {
                 const auto pixel =
                     static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(width) + x;
                 dvec3 sum(0.0);
+                const glm::dvec2 shift = pixel_shift(seed, pixel);
                 for (int s = s0; s < s1; ++s) {
                     Rng rng = Rng::for_sample(seed, pixel, static_cast<std::uint64_t>(s));
-                    const vec2 raster(static_cast<float>(x) + rng.uniform(),
-                                      static_cast<float>(y) + rng.uniform());
+                    const vec2 raster =
+                        vec2(x, y) + pixel_offset(shift, static_cast<std::uint64_t>(s));
                     const Spectrum l = estimate(raster, rng, counters);
                     if (is_finite(l)) {
                         sum += dvec3(l);

@@ -2,8 +2,12 @@
 // into 16x16-pixel tiles run by TBB and, for images of fewer than 64 tiles
 // (small radio maps), each tile's samples into ranges that threads share.
 //
+// A pixel's samples lie at the points of a randomly shifted R2 sequence
+// (core/pixel_positions.h), not at independent positions.
+//
 // Determinism: each pixel sample draws from its own random stream (core/rng.h,
-// seed, pixel index, sample index); a range's samples are summed in sample
+// seed, pixel index, sample index), its position from the pixel's shift and
+// its index; a range's samples are summed in sample
 // order by one thread and the ranges in range order; the cut into ranges
 // depends on the image size and spp only, never on the thread count. So
 // the image is bit-identical for any thread count.
@@ -19,7 +23,7 @@
 
 namespace fsdiff {
 
-/// One pixel sample at raster position `raster` (pixel + uniform offset),
+/// One pixel sample at raster position `raster` (pixel + its offset),
 /// with the sample's own stream; the counters are the work item's.
 using PixelEstimator = std::function<Spectrum(vec2 raster, Rng& rng, WorkCounters& counters)>;
 

@@ -203,13 +203,13 @@ TEST_CASE("edge connections: a camera's, with them and without, the same image",
             INFO("p = " << t.p_value);
             CHECK(t.p_value > 0.01);
             CHECK(level.mean() > 0.0);
-            // Power: 3 standard errors are 15 % of the level where lit, 30 %
+            // Power: 3 standard errors are 15 % of the level where lit, 60 %
             // in the shadow, where the paths without connections are the
-            // noisy side (measured: their seed-to-seed standard error 8 % of
-            // the level at 65 536 paths, the connections' 0.6 % at 16 384);
-            // counting the connections' paths twice would add about 100 %
-            // there.
-            CHECK(diff.std_error() < (lit ? 0.05 : 0.1) * level.mean());
+            // noisy, heavy-tailed side (their standard error 9-13 % of the
+            // level at 65 536 paths over seeds 1-6 on the half-mirror ground;
+            // the connections' 0.6 % at 16 384); counting the connections'
+            // paths twice would add about 100 % there.
+            CHECK(diff.std_error() < (lit ? 0.05 : 0.2) * level.mean());
         }
         // At max depth 1 a connection's path may not scatter: it carries
         // nothing (the shadow's light is then lobes the camera sees).

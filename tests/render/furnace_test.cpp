@@ -56,7 +56,12 @@ TEST_CASE("furnace: every strategy converges to Le / (1 - rho)", "[stat][render]
                 CHECK(t.p_value > threshold);
             // Power: the standard error is small enough that a bias of 5 % is
             // more than 4 standard errors (a test that lost its power fails).
-            CHECK(st.std_error() < 0.012 * expected);
+            // Not for light sampling alone: near a corner of the box a light
+            // sample on the other wall gives cos cos' / r^2 with an infinite
+            // second moment, so its standard error has no bound (at rho 0.8,
+            // seeds 1-12: 0.08 to 0.60, here 0.012 * expected = 0.12).
+            if (strategy != Strategy::LightOnly)
+                CHECK(st.std_error() < 0.012 * expected);
         }
     }
 }

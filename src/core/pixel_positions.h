@@ -1,0 +1,47 @@
+// Where in its pixel each of a pixel's samples lies: the R2 sequence
+// (M. Roberts, "The unreasonable effectiveness of quasirandom sequences",
+// 2018: x_s = frac(s / g, s / g^2), g the plastic number, the real root
+// of g^3 = g + 1), shifted by a random offset of the pixel's own
+// (Cranley-Patterson rotation). Each point is uniform over the pixel, so
+// the pixel's mean is unbiased; together a pixel's N points cover it far
+// more evenly than N independent ones, for any N and for any prefix of
+// them. Where the value jumps inside a pixel (a shadow boundary through
+// an irradiance-plane cell, a cell straddling a wall, an edge a camera
+// pixel sees) that removes most of the noise independent positions add:
+// docs/DESIGN.md, "Pixel filter".
+//
+// Frame: the offset is in raster units, [0, 1)^2 from the pixel's corner.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "core/math.h"
+#include "core/rng.h"
+
+namespace fsdiff {
+
+/// The pixel's random shift under user seed `seed`: two uniforms of a
+/// stream of its own (not one of Rng::for_sample's, but for a chance of
+/// about 2^-63 per sample).
+inline glm::dvec2 pixel_shift(std::uint64_t seed, std::uint64_t pixel) {
+    Rng rng(mix64(seed ^ mix64(pixel)), mix64(~seed));
+    const double a = rng.uniform_double();
+    return {a, rng.uniform_double()};
+}
+
+/// Sample `index`'s offset in its pixel, [0, 1)^2.
+inline vec2 pixel_offset(glm::dvec2 shift, std::uint64_t index) {
+    constexpr double kG = 1.32471795724474602596;  // plastic number
+    constexpr double kA1 = 1.0 / kG, kA2 = 1.0 / (kG * kG);
+    // index < 2^24 (kMaxSpp): index * a stays exact to ~1e-9 in a double.
+    const double s = static_cast<double>(index);
+    const double x = shift.x + s * kA1, y = shift.y + s * kA2;
+    // float(frac) can round up to 1.0f: keep the offset below 1.
+    const auto frac = [](double v) {
+        return std::min(static_cast<float>(v - std::floor(v)), 0x1.fffffep-1f);
+    };
+    return {frac(x), frac(y)};
+}
+
+}  // namespace fsdiff

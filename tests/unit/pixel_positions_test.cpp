@@ -1,0 +1,55 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/pixel_positions.h"
+#include "tests/support/stats.h"
+
+using namespace fsdiff;
+
+namespace {
+
+// A value that jumps inside the pixel: 1 below an oblique line (area
+// 0.475), like a shadow boundary through an irradiance-plane cell.
+double below_line(vec2 p) {
+    return static_cast<double>(p.y) < 0.3 + 0.35 * static_cast<double>(p.x) ? 1.0 : 0.0;
+}
+
+}  // namespace
+
+TEST_CASE("pixel positions: in [0, 1)^2, and the same for the same seed, pixel and index",
+          "[rng]") {
+    for (std::uint64_t pixel = 0; pixel < 256; ++pixel) {
+        const glm::dvec2 shift = pixel_shift(7, pixel);
+        REQUIRE(shift == pixel_shift(7, pixel));
+        for (std::uint64_t s : {0ull, 1ull, 63ull, 1000ull, (1ull << 24) - 1})
+            for (const float c : {pixel_offset(shift, s).x, pixel_offset(shift, s).y}) {
+                REQUIRE(c >= 0.0f);
+                REQUIRE(c < 1.0f);
+            }
+    }
+    CHECK(pixel_shift(7, 3) != pixel_shift(8, 3));
+}
+
+TEST_CASE(
+    "pixel positions: a pixel's mean is unbiased, with far less noise than independent "
+    "positions",
+    "[rng]") {
+    // Over 4000 pixels (their own shifts) the mean of 64 samples of a jump
+    // equals its area; its spread between pixels is about 0.3 of the
+    // binomial sqrt(p (1 - p) / 64) that independent positions give
+    // (measured 0.30; 1.0 with rng.uniform() positions).
+    const int pixels = 4000, n = 64;
+    const double area = 0.3 + 0.175;
+    RunningStats means;
+    for (int px = 0; px < pixels; ++px) {
+        const glm::dvec2 shift = pixel_shift(11, static_cast<std::uint64_t>(px));
+        double sum = 0;
+        for (int s = 0; s < n; ++s)
+            sum += below_line(pixel_offset(shift, static_cast<std::uint64_t>(s)));
+        means.add(sum / n);
+    }
+    INFO("mean " << means.mean() << " +- " << means.std_error() << ", spread " << means.std_dev());
+    CHECK(t_test(means, area).p_value > 1e-4);
+    const double independent = std::sqrt(area * (1.0 - area) / n);
+    CHECK(means.std_dev() < 0.45 * independent);
+}
