@@ -2,12 +2,14 @@
 """Seed-to-seed noise of a camera image where only diffraction lights it (issue 11's camera measure).
 
     python3 tools/camera_shadow_noise.py SCENE.gltf [--spp N] [--ref-spp M] [--modes off,diffracted]
-                                         [--fsdiff BIN] [-- EXTRA RENDER ARGS]
+                                         [--reference diffracted] [--fsdiff BIN]
+                                         [-- EXTRA RENDER ARGS]
 
 Renders SCENE's camera with --no-diffraction (which pixels are black without
-diffraction), once at --ref-spp with --light-paths diffracted (the reference:
+diffraction), once at --ref-spp in the --reference mode (the reference:
 which of those pixels diffraction lights), and twice (seeds 1 and 2) at --spp
-for each --light-paths mode in --modes. Over the pixels black without
+for each mode in --modes. A mode is a --light-paths mode (off, diffracted,
+all), or `connections` (`--connections mis`, no light paths). Over the pixels black without
 diffraction and lit in the reference ("bent" pixels) it prints, per mode: the
 fraction of them each run left at 0; the relative RMS between the two seeds,
 sqrt(mean((a - b)^2)) / mean((a + b) / 2) (each pixel the mean of its R, G,
@@ -40,6 +42,10 @@ def render(fsdiff, scene, out, spp, seed, extra):
     return img, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
+def mode_args(mode):
+    return ["--connections", "mis"] if mode == "connections" else ["--light-paths", mode]
+
+
 def noise(a, b, mask):
     a, b = a[mask], b[mask]
     mean = 0.5 * (a + b)
@@ -58,6 +64,7 @@ def main():
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--ref-spp", type=int, default=1024)
     ap.add_argument("--modes", default="off,diffracted")
+    ap.add_argument("--reference", default="diffracted")
     here = os.path.dirname(os.path.abspath(__file__))
     ap.add_argument("--fsdiff", default=os.path.join(here, "..", "build", "release", "fsdiff"))
     a = ap.parse_args(argv)
@@ -65,7 +72,7 @@ def main():
         plain, _ = render(a.fsdiff, a.scene, os.path.join(tmp, "plain.exr"), 16, 0,
                           ["--no-diffraction", *extra])
         ref, ref_cpu = render(a.fsdiff, a.scene, os.path.join(tmp, "ref.exr"), a.ref_spp, 9,
-                              ["--light-paths", "diffracted", *extra])
+                              mode_args(a.reference) + extra)
         bent = (plain == 0) & (ref > 0)
         lit = plain > 0
         print("%s: %d pixels, %d black without diffraction, %d of them lit by it in the reference "
@@ -76,7 +83,7 @@ def main():
                "lit med", "lit m/r"))
         for mode in a.modes.split(","):
             runs = [render(a.fsdiff, a.scene, os.path.join(tmp, "%s%d.exr" % (mode, s)), a.spp, s,
-                           ["--light-paths", mode, *extra]) for s in (1, 2)]
+                           mode_args(mode) + extra) for s in (1, 2)]
             (e1, c1), (e2, c2) = runs
             rms, med, mean = noise(e1, e2, bent)
             lrms, lmed, lmean = noise(e1, e2, lit)

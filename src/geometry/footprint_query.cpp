@@ -39,6 +39,13 @@ bool visit(RTCPointQueryFunctionArguments* args) {
     const unsigned m = args->geomID, t = args->primID;
     if (!(*s->enabled)[m])
         return false;
+    // The capsule's balls overlap: a triangle met by an earlier ball is
+    // listed and tested already (looked for among the first few listed
+    // only, so that the search stays cheap; the list is made unique below).
+    const std::size_t listed = std::min<std::size_t>(s->maybe->size(), 64);
+    for (std::size_t i = 0; i < listed; ++i)
+        if ((*s->maybe)[i].triangle == t && (*s->maybe)[i].mesh == m)
+            return false;
     s->maybe->push_back({m, t});
     if (s->found)
         return false;
@@ -131,7 +138,8 @@ bool FootprintQuery::gather(const glm::dvec3& p, const glm::dvec3& d, double rad
             : 0;
     const double step = steps > 0 ? 2.0 * half_length / steps : 0.0;
     const double ball = std::sqrt(radius * radius + 0.25 * step * step);
-    std::vector<FootprintHit> maybe;
+    thread_local std::vector<FootprintHit> maybe;
+    maybe.clear();
     QueryState state{
         this,  &meshes_, &enabled_, p - half_length * d, p + half_length * d, radius * radius,
         &maybe};

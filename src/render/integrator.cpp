@@ -31,9 +31,13 @@ class PathLighting final : public VertexLighting {
         // A light at a point gets an exit point aimed at it (the lobe's
         // pattern along an edge is narrower than the spread of its exit
         // points: docs/ALGORITHM.md section 5); the others the path's own.
+        // A delta light's sample takes no MIS weight: the lobe's density
+        // (the costly part of the response) is then not asked for.
+        bool delta = false;
         const auto place = [&](const Light& light) {
             const LightAnchor anchor = light.anchor();
-            if (!light.is_delta() || anchor.at_infinity)
+            delta = light.is_delta();
+            if (!delta || anchor.at_infinity)
                 return exit.point ? LightingPoint{*exit.point, 1.0f}
                                   : LightingPoint{vec3(0.0f), 0.0f};
             const TargetedExit t = targeted_exit(lobe, exit.attempts, anchor.position, rng_);
@@ -45,8 +49,9 @@ class PathLighting final : public VertexLighting {
             if (!(cos_o > 0.0))
                 return VertexResponse{};
             const glm::dvec2 xi = lobe.to_xi(w);
+            const double pdf = delta ? 0.0 : lobe.pdf(xi) * cos_o;
             return VertexResponse{Spectrum(static_cast<float>(lobe.eval(xi) * cos_o * scale)),
-                                  static_cast<float>(lobe.pdf(xi) * cos_o)};
+                                  static_cast<float>(pdf)};
         };
         radiance_ += path.beta * sample_direct_light_placed(
                                      scene_, settings_.strategy, place,
