@@ -90,12 +90,14 @@ def main():
         sn = band & (s[0] > 0) & (s[1] > 0)
         fn = both & (f[0] > 0) & (f[1] > 0)
         q = np.percentile(d, [25, 50, 75]) if d.size else [np.nan] * 3
+        ns = np.median(np.abs(db(s[0][sn]) - db(s[1][sn]))) if sn.any() else np.nan
+        nf = np.median(np.abs(db(f[0][fn]) - db(f[1][fn]))) if fn.any() else np.nan
+        # fsdiff's CPU time at Sionna's noise, if noise falls as 1 / sqrt(samples).
+        at_sionna = (c1 - c0) * (nf / ns) ** 2 if ns > 0 else np.nan
         print("  Sionna [%4d, %4d) dB: %5d cells; fsdiff - Sionna median %6.1f dB (quartiles "
-              "%6.1f, %6.1f); seed to seed: Sionna %4.1f dB, fsdiff %4.1f dB; fsdiff 0 in %d"
-              % (lo, hi, band.sum(), q[1], q[0], q[2],
-                 np.median(np.abs(db(s[0][sn]) - db(s[1][sn]))) if sn.any() else np.nan,
-                 np.median(np.abs(db(f[0][fn]) - db(f[1][fn]))) if fn.any() else np.nan,
-                 (band & (fm == 0)).sum()))
+              "%6.1f, %6.1f); seed to seed: Sionna %4.2f dB, fsdiff %4.2f dB (fsdiff at "
+              "Sionna's: ~%.1f CPU s); fsdiff 0 in %d"
+              % (lo, hi, band.sum(), q[1], q[0], q[2], ns, nf, at_sionna, (band & (fm == 0)).sum()))
     lit = ~shadow & (sm > 0) & (fm > 0)
     d = db(fm[lit]) - db(sm[lit])
     print("  lit cells: fsdiff - Sionna median %.2f dB (quartiles %.2f, %.2f)"

@@ -161,8 +161,10 @@ bool place(const DiffractingEdge& edge, int face, const Source& light, const dve
 
 // A relay's placement (edge_connection.h, second order): along the edge,
 // Cauchy densities around the point where the direction from x lies on
-// the first lobe's cone (omega . u1 = d . u1; Newton from t*), of scale the
-// cone's half width there, 0.6 / (k sigma |d(omega . u1)/dt|), and
+// the first lobe's cone (omega . u1 = d . u1; Newton from t*), of scale
+// half the cone's half width there, 0.3 / (k sigma |d(omega . u1)/dt|)
+// (behind the street canyon's blocks 2.10 dB seed to seed at 64 paths;
+// 2.23 at the whole half width, 2.91 at twice it), and
 // kConnectionWideScale times that; in depth, no farther from the edge than
 // x itself less the far-field distance (the ray from x must meet the face
 // between x and the edge, far enough to build a lobe).
@@ -192,7 +194,7 @@ bool aim_at_cone(const DiffractingEdge& edge, const dvec3& u1, const dvec3& d, c
     const double half_width = 0.6 / (beam.k * beam.sigma);
     if (!(residual < 4.0 * half_width))
         return false;
-    const double gamma = std::max(half_width / std::abs(slope), 1e-9 * (edge.length + 1.0));
+    const double gamma = std::max(0.5 * half_width / std::abs(slope), 1e-9 * (edge.length + 1.0));
     if (!p.along[0].init(t, gamma, 0.0, edge.length) ||
         !p.along[1].init(t, kConnectionWideScale * gamma, 0.0, edge.length))
         return false;

@@ -118,7 +118,11 @@ constexpr double kConnectionDeflectionFloor = 0.05;
 /// sampling, so that no continuation's weight exceeds ten times the lobe's
 /// own. Behind the street canyon's blocks (64 paths, σ = 5 λ) the median
 /// seed-to-seed difference was 5.7, 4.2, 3.6 and 3.5 dB at 0.5, 0.75, 0.9
-/// and 0.97.
+/// and 0.97 (first version); with the connections' wide share 0.1 and the
+/// relays' narrower Cauchy, 2.23 dB at 0.9 and 2.10 at 0.97, but at 0.97
+/// the relays' emitter test (edge_connection_render_test) is 1.5 times
+/// noisier: MIS at area lights weighs the continuations by the lobe's own
+/// density, which the relays' draws seldom have.
 constexpr double kRelayShare = 0.9;
 
 /// The beam's parameters the proposal needs (from DiffractionConfig).
