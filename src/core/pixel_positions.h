@@ -21,11 +21,14 @@
 
 namespace fsdiff {
 
-/// The pixel's random shift under user seed `seed`: two uniforms of a
-/// stream of its own (not one of Rng::for_sample's, but for a chance of
-/// about 2^-63 per sample).
+/// The stream of a pixel's shift: Rng::for_sample(seed, pixel, this). No
+/// pixel sample's (indices < kMaxSpp = 2^24) and no camera light path's
+/// (render/camera_light_paths.h, 2^32) for any seed.
+constexpr std::uint64_t kPixelShiftStream = std::uint64_t{1} << 33;
+
+/// The pixel's random shift under user seed `seed`.
 inline glm::dvec2 pixel_shift(std::uint64_t seed, std::uint64_t pixel) {
-    Rng rng(mix64(seed ^ mix64(pixel)), mix64(~seed));
+    Rng rng = Rng::for_sample(seed, pixel, kPixelShiftStream);
     const double a = rng.uniform_double();
     return {a, rng.uniform_double()};
 }

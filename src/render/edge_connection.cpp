@@ -163,8 +163,8 @@ bool place(const DiffractingEdge& edge, int face, const Source& light, const dve
 // Cauchy densities around the point where the direction from x lies on
 // the first lobe's cone (omega . u1 = d . u1; Newton from t*), of scale
 // half the cone's half width there, 0.3 / (k sigma |d(omega . u1)/dt|)
-// (behind the street canyon's blocks 2.10 dB seed to seed at 64 paths;
-// 2.23 at the whole half width, 2.91 at twice it), and
+// (behind the street canyon's blocks 2.23 dB seed to seed at 64 paths;
+// 2.28 at the whole half width, 2.91 at twice it), and
 // kConnectionWideScale times that; in depth, no farther from the edge than
 // x itself less the far-field distance (the ray from x must meet the face
 // between x and the edge, far enough to build a lobe).

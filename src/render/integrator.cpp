@@ -14,6 +14,23 @@ namespace fsdiff {
 
 namespace {
 
+// How many light samples a lobe's next-event estimation takes: one per
+// `per` edge pieces. A light at a point is reached from an exit point aimed
+// at it, on one piece: where the lobe is the thin-screen projection of a
+// whole block (tens of pieces) only a few pieces' exit points see the
+// light (beneath a floating block, over its far edge), and one sample
+// finds them rarely, with a large weight. Both the lobe's construction and
+// its evaluation cost about in proportion to its pieces, so this keeps the
+// samples' share of the cost. Measured (docs/DIFFRACTION.md, "Light samples
+// at a lobe"): on radio_building at 32 paths, shadow cells over the
+// brightest lit cell in 3 of 24 renders with one sample, none with this.
+int lobe_light_samples(const diffraction::Lobe& lobe, int per) {
+    if (per <= 0)
+        return 1;
+    const auto pieces = static_cast<int>(lobe.aperture().edges.size());
+    return std::clamp((pieces + per - 1) / per, 1, kMaxLobeLightSamples);
+}
+
 // Next-event estimation of a camera or sensor path at each vertex type.
 class PathLighting final : public VertexLighting {
   public:
@@ -53,10 +70,16 @@ class PathLighting final : public VertexLighting {
             return VertexResponse{Spectrum(static_cast<float>(lobe.eval(xi) * cos_o * scale)),
                                   static_cast<float>(pdf)};
         };
-        radiance_ += path.beta * sample_direct_light_placed(
-                                     scene_, settings_.strategy, place,
-                                     [&](const vec3& ref, const vec3&) { return ref; }, respond,
-                                     rng_, counters_);
+        // n light samples, each with 1/n of the weight: with the lobe's
+        // continuation, whose power-heuristic weight sums to 1 with one
+        // light sample's at every direction, the mean is unchanged.
+        const int samples = lobe_light_samples(lobe, settings_.lobe_pieces_per_light_sample);
+        Spectrum sum(0.0f);
+        for (int i = 0; i < samples; ++i)
+            sum += sample_direct_light_placed(
+                scene_, settings_.strategy, place,
+                [&](const vec3& ref, const vec3&) { return ref; }, respond, rng_, counters_);
+        radiance_ += path.beta * sum / static_cast<float>(samples);
     }
 
     void at_surface(const Interaction& it, const vec3& wo_local, const PathState& path) override {

@@ -26,6 +26,9 @@ struct DiffractionConfig;
 struct DiffractionCounters;
 class EdgeConnection;
 
+/// The most light samples a lobe's next-event estimation takes.
+constexpr int kMaxLobeLightSamples = 8;
+
 struct IntegratorSettings {
     int max_depth = 8;
     int russian_roulette_depth = 3;
@@ -47,6 +50,11 @@ struct IntegratorSettings {
     /// its power. Only light rays split (render/scatter.h); a light-traced
     /// plane's use 1.
     int light_lobe_splits = 1;
+    /// A path's next-event estimation at a lobe takes one light sample per
+    /// this many of the lobe's edge pieces (at least one, at most
+    /// kMaxLobeLightSamples), each with 1/n of the weight; 0: one sample.
+    /// (render/integrator.cpp; docs/ALGORITHM.md section 6.)
+    int lobe_pieces_per_light_sample = 4;
     /// Unique to each render (for caches that live beyond one sample).
     std::uint64_t render_id = 0;
 };

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include "core/pixel_positions.h"
@@ -24,6 +25,16 @@ constexpr int kMinWorkItems = 64;
 
 int sample_chunks(int tile_count, int spp) {
     return std::clamp((kMinWorkItems + tile_count - 1) / tile_count, 1, spp);
+}
+
+// Pixel (x, y) plus an offset in [0, 1)^2, kept inside the pixel: in float,
+// x + 0.99999994 rounds to x + 1 from x = 2 on.
+vec2 inside_pixel(int x, int y, vec2 offset) {
+    const auto below = [](int i, float o) {
+        const float f = static_cast<float>(i);
+        return std::min(f + o, std::nextafter(f + 1.0f, f));
+    };
+    return {below(x, offset.x), below(y, offset.y)};
 }
 
 // The tiles of an image and what each renders.
@@ -54,7 +65,7 @@ struct TileGrid {
                 for (int s = s0; s < s1; ++s) {
                     Rng rng = Rng::for_sample(seed, pixel, static_cast<std::uint64_t>(s));
                     const vec2 raster =
-                        vec2(x, y) + pixel_offset(shift, static_cast<std::uint64_t>(s));
+                        inside_pixel(x, y, pixel_offset(shift, static_cast<std::uint64_t>(s)));
                     const Spectrum l = estimate(raster, rng, counters);
                     if (is_finite(l)) {
                         sum += dvec3(l);

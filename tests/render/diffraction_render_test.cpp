@@ -428,6 +428,65 @@ TEST_CASE("diffraction: at one vertex, NEE through the lobe, lobe sampling and M
     }
 }
 
+TEST_CASE(
+    "diffraction: a lobe's next-event estimation with one light sample or several, the "
+    "same light",
+    "[stat][render][diffraction]") {
+    // The one-vertex set-up above, lit through the lobe by a point light
+    // (exit points aimed at it, a fresh one per sample) or by an emitter
+    // (MIS against the lobe's continuation): n light samples with 1/n of
+    // the weight each (one per edge piece here, IntegratorSettings::
+    // lobe_pieces_per_light_sample = 1: the lobe has 12 pieces, so 8) keep the
+    // mean (Welch t-test per light), and for the point light they are n
+    // draws, not one: the standard error at equal paths falls (without the
+    // 1/n the means differ n-fold; with one exit point reused for all, the
+    // error does not fall).
+    const int paths = 20000;
+    const double threshold = sidak_threshold(0.01, 2);
+    for (const bool area : {false, true}) {
+        test::SceneBuilder b;
+        const int plate = b.material(make_lambert(Spectrum(0.3f)));
+        b.set_diffraction(plate);
+        b.box_solid(vec3(-4, -4, -0.01f), vec3(0, 4, 0), plate);
+        if (area)
+            b.quad(vec3(1.9f, -0.6f, 20), vec3(0, 1.2f, 0), vec3(0.8f, 0, 0),
+                   b.material(make_lambert(Spectrum(0.0f)), Spectrum(1.0f)));
+        else
+            b.point_light(vec3(1.0f, 0.1f, 20), Spectrum(1.0f));
+        b.data().defaults.diffraction.wavelength_m = kRadioWavelength;
+        const auto scene = b.build();
+        const DiffractionConfig config = resolve_diffraction(scene->data().defaults.diffraction);
+        RunningStats stats[2];
+        DiffractionCounters dc[2];
+        for (int k = 0; k < 2; ++k) {
+            IntegratorSettings settings;
+            settings.max_depth = 1;
+            settings.diffraction = &config;
+            settings.lobe_pieces_per_light_sample = k;  // 0: one sample; 1: one per piece
+            RayCounters rays;
+            for (int i = 0; i < paths; ++i) {
+                Rng rng = Rng::for_sample(11 + k, 0, static_cast<std::uint64_t>(i));
+                stats[k].add(
+                    static_cast<double>(trace_path(scene->data(), settings, vec3(-0.2f, 0.1f, -30),
+                                                   vec3(0, 0, 1), rng, rays, &dc[k])
+                                            .y));
+            }
+        }
+        const TTestResult t = welch_t_test(stats[0], stats[1]);
+        INFO((area ? "emitter" : "point light")
+             << ": one sample " << stats[0].mean() << " +- " << stats[0].std_error()
+             << ", one per piece " << stats[1].mean() << " +- " << stats[1].std_error()
+             << ", p = " << t.p_value << "; pieces per lobe "
+             << static_cast<double>(dc[1].edges) / static_cast<double>(dc[1].lobes));
+        CHECK(dc[1].edges >= 4 * dc[1].lobes);
+        CHECK(stats[0].mean() > 0.0);
+        CHECK(stats[0].std_error() < 0.05 * stats[0].mean());
+        CHECK(t.p_value > threshold);
+        if (!area)
+            CHECK(stats[1].std_error() < 0.8 * stats[0].std_error());
+    }
+}
+
 TEST_CASE("radio: MIS and lobe sampling agree per region behind a long wall",
           "[stat][render][diffraction]") {
     // A 60 m wall 10 m high, a 60 m x 4 m emitter 20 m in front of it that

@@ -177,7 +177,8 @@ TEST_CASE("edge connections: a camera's, with them and without, the same image",
         };
         RenderStats with_stats, without_stats;
         const Image plain = run(Connections::Off, 1, 4, nullptr, false);
-        const Image without = run(Connections::Off, 2, 65536, &without_stats);
+        // The half mirror's paths without connections are the noisiest: 4x.
+        const Image without = run(Connections::Off, 2, c.mirror ? 262144 : 65536, &without_stats);
         const Image with = run(Connections::Mis, 3, 16384, &with_stats);
         INFO("carried with connections: paths " << with_stats.carried_paths << ", connections "
                                                 << with_stats.carried_connections);
@@ -203,13 +204,16 @@ TEST_CASE("edge connections: a camera's, with them and without, the same image",
             INFO("p = " << t.p_value);
             CHECK(t.p_value > 0.01);
             CHECK(level.mean() > 0.0);
-            // Power: 3 standard errors are 15 % of the level where lit, 60 %
+            // Power: 3 standard errors are 15 % of the level where lit, 30 %
             // in the shadow, where the paths without connections are the
-            // noisy, heavy-tailed side (their standard error 9-13 % of the
-            // level at 65 536 paths over seeds 1-6 on the half-mirror ground;
-            // the connections' 0.6 % at 16 384); counting the connections'
-            // paths twice would add about 100 % there.
-            CHECK(diff.std_error() < (lit ? 0.05 : 0.2) * level.mean());
+            // noisy, heavy-tailed side (their standard error 9 % of the level
+            // at 65 536 paths on the grey ground; on the half mirror 9-13 %
+            // over seeds 1-6, hence its 262 144 paths; the connections' 0.6 %
+            // at 16 384). Counting the connections' paths twice would add
+            // about 100 % there; without the BSDF direction's MIS weight at
+            // the first vertex the shadow reads +50 % (grey) and +78 % (half
+            // mirror), and its own noise then fails this bound too.
+            CHECK(diff.std_error() < (lit ? 0.05 : 0.1) * level.mean());
         }
         // At max depth 1 a connection's path may not scatter: it carries
         // nothing (the shadow's light is then lobes the camera sees).
@@ -281,9 +285,9 @@ TEST_CASE("edge connections: relays keep the MIS of a lobe's light sampling agai
     b.quad(vec3(-19, 5.9f, 0.15f), vec3(38, 0, 0), vec3(0, 2, 0), emitter);  // normal +z
     b.point_light(vec3(0, 5, -20), Spectrum(1e-6f));
     const auto scene = b.build();
-    const auto runs = [&](Strategy strategy, std::uint64_t seed0, RenderStats* stats) {
+    const auto runs = [&](Strategy strategy, std::uint64_t seed0, int renders, RenderStats* stats) {
         RunningStats r;
-        for (std::uint64_t k = 0; k < 8; ++k) {
+        for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(renders); ++k) {
             RenderSettings s;
             s.irradiance_plane = "map";
             s.spp = 16384;
@@ -296,8 +300,10 @@ TEST_CASE("edge connections: relays keep the MIS of a lobe's light sampling agai
         return r;
     };
     RenderStats mis_stats;
-    const RunningStats mis = runs(Strategy::Mis, 1, &mis_stats);
-    const RunningStats bsdf = runs(Strategy::BsdfOnly, 101, nullptr);
+    // The continuations alone are the noisier side (about 8 % of the mean
+    // over 8 renders): twice the renders.
+    const RunningStats mis = runs(Strategy::Mis, 1, 8, &mis_stats);
+    const RunningStats bsdf = runs(Strategy::BsdfOnly, 101, 16, nullptr);
     const TTestResult t = welch_t_test(mis, bsdf);
     INFO("MIS " << mis.mean() << " +- " << mis.std_error() << ", continuations alone "
                 << bsdf.mean() << " +- " << bsdf.std_error() << " (p = " << t.p_value

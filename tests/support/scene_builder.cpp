@@ -35,6 +35,40 @@ void SceneBuilder::box_inward(const vec3& lo, const vec3& hi, int material) {
     quad(lo + x, z, y, material);  // right, normal -x
 }
 
+void SceneBuilder::sphere_inward(const vec3& center, float radius, int rings, int material) {
+    Mesh mesh;
+    mesh.name = "sphere" + std::to_string(data_->meshes.size());
+    const int segments = 2 * rings;
+    // Vertex 0 the south pole, then rings - 1 latitude circles of
+    // `segments` vertices, then the north pole.
+    mesh.positions.push_back(center - vec3(0, radius, 0));
+    for (int i = 1; i < rings; ++i) {
+        const float theta = kPi * static_cast<float>(i) / static_cast<float>(rings);
+        for (int j = 0; j < segments; ++j) {
+            const float phi = 2.0f * kPi * static_cast<float>(j) / static_cast<float>(segments);
+            mesh.positions.push_back(center + radius * vec3(std::sin(theta) * std::cos(phi),
+                                                            -std::cos(theta),
+                                                            std::sin(theta) * std::sin(phi)));
+        }
+    }
+    const auto north = static_cast<unsigned>(mesh.positions.size());
+    mesh.positions.push_back(center + vec3(0, radius, 0));
+    const auto at = [&](int i, int j) {  // circle i (1 .. rings - 1), segment j
+        return static_cast<unsigned>(1 + (i - 1) * segments + (j % segments));
+    };
+    // Wound so that (b - a) x (c - a) points to the centre.
+    for (int j = 0; j < segments; ++j) {
+        mesh.triangles.emplace_back(0u, at(1, j + 1), at(1, j));
+        mesh.triangles.emplace_back(north, at(rings - 1, j), at(rings - 1, j + 1));
+        for (int i = 1; i + 1 < rings; ++i) {
+            mesh.triangles.emplace_back(at(i, j), at(i + 1, j + 1), at(i + 1, j));
+            mesh.triangles.emplace_back(at(i, j), at(i, j + 1), at(i + 1, j + 1));
+        }
+    }
+    mesh.material = material;
+    data_->meshes.push_back(std::move(mesh));
+}
+
 void SceneBuilder::box_solid(const vec3& lo, const vec3& hi, int material) {
     Mesh mesh;
     mesh.name = "box" + std::to_string(data_->meshes.size());

@@ -21,6 +21,11 @@ class SceneBuilder {
     void quad(const vec3& corner, const vec3& u, const vec3& v, int material);
     /// An axis-aligned box whose faces point inwards (an enclosure).
     void box_inward(const vec3& lo, const vec3& hi, int material);
+    /// A closed sphere of `rings` latitude bands and 2 `rings` longitude
+    /// segments, one welded mesh whose faces point inwards (an enclosure
+    /// without corners: neighbouring faces meet at 180 degrees less
+    /// pi / rings).
+    void sphere_inward(const vec3& center, float radius, int rings, int material);
     /// A closed axis-aligned box, one welded mesh of 12 triangles, faces
     /// pointing outwards (a solid obstacle: a building, a screen).
     void box_solid(const vec3& lo, const vec3& hi, int material);

@@ -28,6 +28,10 @@ TEST_CASE("pixel positions: in [0, 1)^2, and the same for the same seed, pixel a
             }
     }
     CHECK(pixel_shift(7, 3) != pixel_shift(8, 3));
+    // A shift just below 1 must not round up to 1 in float.
+    const vec2 last = pixel_offset({std::nextafter(1.0, 0.0), std::nextafter(1.0, 0.0)}, 0);
+    CHECK(last.x < 1.0f);
+    CHECK(last.y < 1.0f);
 }
 
 TEST_CASE(
