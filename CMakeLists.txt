@@ -260,8 +260,12 @@ if(FSDIFF_BUILD_TESTS)
   add_test(NAME lint.functions_within_120_lines
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/tools/lint/function_lengths.py
                    --limit 120 ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
+  # No test name CTest's runs of it cannot match (tools/lint/test_names.py).
+  add_test(NAME lint.test_names_without_brackets
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/tools/lint/test_names.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(layers.a_layer_cannot_include_a_layer_above lint.functions_within_120_lines
-                       PROPERTIES LABELS unit)
+                       lint.test_names_without_brackets PROPERTIES LABELS unit)
 
   # A program outside this tree finds the installed library with
   # find_package(fsdiff) and renders with it (examples/minimal). Not in the

@@ -16,7 +16,7 @@ double below_line(vec2 p) {
 
 }  // namespace
 
-TEST_CASE("pixel positions: in [0, 1)^2, and the same for the same seed, pixel and index",
+TEST_CASE("pixel positions: inside the pixel, and the same for the same seed, pixel and index",
           "[rng]") {
     for (std::uint64_t pixel = 0; pixel < 256; ++pixel) {
         const glm::dvec2 shift = pixel_shift(7, pixel);
