@@ -68,9 +68,10 @@ struct RenderSettings {
     Strategy strategy = Strategy::Mis;
     /// Edge connections at irradiance-plane cells (with diffraction only).
     Connections connections = Connections::Off;
-    /// Their highest order at cells: 1 (a light and one edge), or 2 (also
-    /// pairs of edges where no single edge connects, with relays at the
-    /// paths' first lobe; docs/ALGORITHM.md section 6b, "Second order").
+    /// Their highest order (at cells and at a camera path's first vertex):
+    /// 1 (a light and one edge), or 2 (also pairs of edges where no single
+    /// edge connects, with relays at the paths' first lobe;
+    /// docs/ALGORITHM.md section 6b, "Second order").
     int connection_order = 2;
     /// Light paths for a camera (not for an irradiance plane: its own
     /// `light_tracing` key chooses).

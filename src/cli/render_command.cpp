@@ -61,9 +61,9 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
         ->transform(CLI::CheckedTransformer(connections, CLI::ignore_case))
         ->option_text("mis|off|only");
     cmd->add_option("--connection-order", o.settings.connection_order,
-                    "Highest order of a cell's edge connections: 1 (one edge), or 2 (also pairs "
-                    "of edges where no single edge connects: over a roof, round two corners; "
-                    "default)")
+                    "Highest order of the edge connections (cells, a camera's first vertex): 1 "
+                    "(one edge), or 2 (also pairs of edges where no single edge connects: over a "
+                    "roof, round two corners; default)")
         ->check(CLI::Range(1, 2));
     const std::map<std::string, LightPaths> light_paths{
         {"all", LightPaths::All}, {"diffracted", LightPaths::Diffracted}, {"off", LightPaths::Off}};

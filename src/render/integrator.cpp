@@ -154,6 +154,7 @@ Spectrum first_vertex_connection(const detail::SceneData& scene, const Integrato
     start.pdf = pdf;
     start.first_emission = false;
     start.continuation_weight = power_heuristic(pdf, bsdf.pdf(wo_local, wi_local));
+    start.relays = connection.has_pairs() ? &connection : nullptr;
     // Its first hit is the camera path's second vertex: one scattering
     // event fewer (else its longest paths would be counted by it alone).
     IntegratorSettings rest = settings;
@@ -227,6 +228,10 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
             radiance += part;
             if (start.first_vertex_part)
                 *start.first_vertex_part += part;
+            // The BSDF's direction is a path from the first vertex too: its
+            // first lobe gets the point's relays, as the connection's does.
+            if (c.has_pairs())
+                path.relays = &c;
         }
         if (!scattered)
             break;

@@ -13,8 +13,9 @@ namespace {
 // A camera's edge connections (--connections with a camera): for each
 // pixel, prepared on its first sample at the first hit of the ray through
 // its centre (just off the surface, on the camera's side) when that hit's
-// shader is not a delta one, and reused for the pixel's next samples on
-// that thread; deterministic per pixel for any thread count.
+// shader is not a delta one (with pairs at connection order 2, as at a
+// cell: render/edge_connection.h), and reused for the pixel's next samples
+// on that thread; deterministic per pixel for any thread count.
 struct PixelConnections {
     std::uint64_t render_id = 0;
     const Camera* camera = nullptr;
@@ -42,7 +43,8 @@ EdgeConnection* connections_for(const detail::SceneData& scene, const Integrator
             const Interaction it = make_interaction(scene, hit);
             if (!it.material->bsdf->is_delta()) {
                 cache.connection.prepare(scene, connection_beam(settings),
-                                         offset_ray_origin(it.sp, it.ng, -ray.d), counters);
+                                         offset_ray_origin(it.sp, it.ng, -ray.d), counters, true,
+                                         settings.connection_order >= 2);
                 cache.usable = !cache.connection.empty();
             }
         }

@@ -313,3 +313,63 @@ TEST_CASE("edge connections: relays keep the MIS of a lobe's light sampling agai
     CHECK(t.p_value > 0.01);
     CHECK(std::hypot(mis.std_error(), bsdf.std_error()) < 0.1 * bsdf.mean());
 }
+
+TEST_CASE("edge connections: second order at a camera's first vertex, the ground's irradiance",
+          "[stat][render][diffraction]") {
+    // The two walls, with a grey square of ground (Lambert, albedo 0.5) far
+    // behind both, seen from straight above by an orthographic camera that
+    // images exactly that square: lit only through both top edges. The
+    // camera's connections list pairs at each pixel's first hit and its
+    // paths from there (the connection's and the BSDF's) get their relays
+    // at their first lobe. The image's mean radiance must be the square's
+    // mean irradiance times 0.5 / pi, the irradiance from a plane just above
+    // it with pairs (whose mean the test above holds against the paths
+    // without connections). One scattering event more for the camera: the
+    // ground.
+    test::SceneBuilder b;
+    test::add_two_walls(b);
+    b.quad(vec3(-4, 0.01f, 36), vec3(0, 0, 8), vec3(8, 0, 0),
+           b.material(make_lambert(Spectrum(0.5f))));  // normal +y
+    IrradiancePlaneDesc& ground =
+        b.irradiance_plane("ground", {0, 0.02, 40}, {0, 1, 0}, {0, 0, -1}, {8, 8}, {1, 1});
+    ground.hemisphere = true;
+    b.orthographic_camera(vec3(0, 20, 40), vec3(0, -1, 0), vec3(0, 0, -1), 4.0f);
+    b.point_light(vec3(0, 5, -20), Spectrum(1.0f));
+    const auto scene = b.build();
+    const auto runs = [&](bool camera, int spp, int renders, std::uint64_t seed0,
+                          RenderStats* stats) {
+        RunningStats r;
+        for (int k = 0; k < renders; ++k) {
+            RenderSettings s;
+            if (camera) {
+                s.width = 8;
+                s.height = 8;
+            } else {
+                s.irradiance_plane = "ground";
+            }
+            s.spp = spp;
+            s.max_depth = camera ? 3 : 2;
+            s.seed = seed0 + static_cast<std::uint64_t>(k);
+            s.connections = Connections::Mis;
+            const Image image = render(*scene, s, k == 0 ? stats : nullptr);
+            double sum = 0.0;
+            for (int y = 0; y < image.height; ++y)
+                for (int x = 0; x < image.width; ++x)
+                    sum += static_cast<double>(image.at(x, y, 0));
+            const double mean = sum / (image.width * image.height);
+            r.add(camera ? mean : mean * 0.5 / static_cast<double>(kPi));
+        }
+        return r;
+    };
+    RenderStats camera_stats;
+    const RunningStats camera = runs(true, 1024, 8, 1, &camera_stats);
+    const RunningStats plane = runs(false, 32768, 8, 101, nullptr);
+    const TTestResult t = welch_t_test(camera, plane);
+    INFO("camera " << camera.mean() << " +- " << camera.std_error() << ", plane x 0.5 / pi "
+                   << plane.mean() << " +- " << plane.std_error() << " (p = " << t.p_value
+                   << "); relayed continuations " << camera_stats.diffraction_stats.relayed);
+    CHECK(camera_stats.diffraction_stats.relayed > 0);
+    CHECK(plane.mean() > 0.0);
+    CHECK(t.p_value > 0.01);
+    CHECK(std::hypot(camera.std_error(), plane.std_error()) < 0.08 * plane.mean());
+}
