@@ -318,7 +318,8 @@ TEST_CASE("edge connections: second order at a camera's first vertex, the ground
           "[stat][render][diffraction]") {
     // The two walls, with a grey square of ground (Lambert, albedo 0.5) far
     // behind both, seen from straight above by an orthographic camera that
-    // images exactly that square: lit only through both top edges. The
+    // images exactly that square: lit only through two edges (both top
+    // edges, or round both walls' ends). The
     // camera's connections list pairs at each pixel's first hit and its
     // paths from there (the connection's and the BSDF's) get their relays
     // at their first lobe. The image's mean radiance must be the square's
