@@ -79,6 +79,12 @@ struct RenderSettings {
     /// A light path leaves each lobe in this many directions, each with
     /// 1/n of its power (splitting: the lobe costs far more than a ray).
     int light_lobe_splits = 4;
+    /// A camera path leaves its first lobe (an edge the camera sees) in
+    /// this many directions, each with 1/n of the throughput: such an edge
+    /// glows with the lit surfaces it bends towards the camera, found by
+    /// the lobe's continuations (its next-event estimation stays one).
+    /// docs/DIFFRACTION.md, "Edges the camera sees".
+    int camera_lobe_splits = 4;
     /// Replaces the scene's diffraction parameters field by field.
     DiffractionParameters diffraction;
     /// Render as if no material had diffraction enabled.

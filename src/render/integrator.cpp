@@ -1,6 +1,7 @@
 #include "render/integrator.h"
 
 #include <algorithm>
+#include <vector>
 
 #include "core/frame.h"
 #include "geometry/ray_offset.h"
@@ -171,80 +172,96 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
                     vec3 d, Rng& rng, RayCounters& counters,
                     DiffractionCounters* diffraction_counters, const PathStart& start) {
     Spectrum radiance(0.0f);
-    PathState path;
-    path.o = o;
-    path.d = d;
-    path.specular = start.specular;
-    path.prev_pdf = start.pdf;
-    path.prev_p = o;
-    path.relays = start.relays;
+    PathState first;
+    first.o = o;
+    first.d = d;
+    first.specular = start.specular;
+    first.prev_pdf = start.pdf;
+    first.prev_p = o;
+    first.relays = start.relays;
     PathLighting lighting(scene, settings, rng, counters, radiance);
     ++counters.camera;
-    float bsdf_weight = 1.0f;  // the first vertex's BSDF direction against its connections'
-    for (int depth = 0;; ++depth) {
-        const RayHit hit = scene.bvh.intersect(path.o, path.d);
-        const bool counts = depth > 0 || start.first_emission;
-        if (!hit.valid()) {
-            if (counts)
-                radiance += path.beta * scene.background;
-            break;
-        }
-        const Interaction it = make_interaction(scene, hit);
-        if (it.area_light >= 0 && counts)
-            radiance += emission_seen(scene, settings, it, path);
-        if (depth == 0)
-            path.beta *= start.continuation_weight;
-        if (depth == 1)
-            path.beta *= bsdf_weight;
-        if (depth >= settings.max_depth)
-            break;
-        // Beside a camera's light paths (render/camera_light_paths.h) a
-        // non-delta shader choice at the first vertex hands the rest to
-        // them: its later lobes (Diffracted) or all of it, its light
-        // sampling included (All, where the first vertex takes no lobe
-        // either).
-        const bool all = settings.light_paths == LightPaths::All;
-        const bool first_beside_light_paths = depth == 0 && settings.light_paths != LightPaths::Off;
-        if (first_beside_light_paths && all) {
-            path.surface_only = true;
-            lighting.set_enabled(false);
-        }
-        const vec3 d_in = path.d;
-        path.vertex_beta = Spectrum(0.0f);
-        const bool scattered = scatter(scene, settings, Transport::Radiance, it, path, rng,
-                                       diffraction_counters, &lighting);
-        path.relays = nullptr;
-        // At a camera path's first vertex, a non-delta shader choice (whatever
-        // its own sample gave) also leaves in a connection direction.
-        if (depth == 0 && start.first_vertex && !is_black(path.vertex_beta) &&
-            !it.material->bsdf->is_delta()) {
-            EdgeConnection& c = *start.first_vertex;
-            c.set_point(scene, it.sp.p);
-            // A delta sample (a mixture's mirror part) is no connection's.
-            if (scattered && !path.specular)
-                bsdf_weight = power_heuristic(path.prev_pdf, c.pdf(path.d));
-            const Spectrum part = first_vertex_connection(scene, settings, it, d_in, path, c, rng,
-                                                          counters, diffraction_counters);
-            radiance += part;
-            if (start.first_vertex_part)
-                *start.first_vertex_part += part;
-            // The BSDF's direction is a path from the first vertex too: its
-            // first lobe gets the point's relays, as the connection's does.
-            if (c.has_pairs())
-                path.relays = &c;
-        }
-        if (!scattered)
-            break;
-        if (first_beside_light_paths) {
-            lighting.set_enabled(true);
-            const bool handed_over = !path.specular && path.diffractions == 0;
-            if (handed_over && all)
+    float bsdf_weight = 1.0f;       // the first vertex's BSDF direction against its connections'
+    std::vector<PathState> splits;  // the first lobe's other directions
+    const int first_lobe_splits =
+        settings.light_paths == LightPaths::Off ? std::max(1, start.first_lobe_splits) : 1;
+    const auto trace_from = [&](PathState& path, int first_depth) {
+        for (int depth = first_depth;; ++depth) {
+            const RayHit hit = scene.bvh.intersect(path.o, path.d);
+            const bool counts = depth > 0 || start.first_emission;
+            if (!hit.valid()) {
+                if (counts)
+                    radiance += path.beta * scene.background;
                 break;
-            path.surface_only = handed_over;
+            }
+            const Interaction it = make_interaction(scene, hit);
+            if (it.area_light >= 0 && counts)
+                radiance += emission_seen(scene, settings, it, path);
+            if (depth == 0)
+                path.beta *= start.continuation_weight;
+            if (depth == 1)
+                path.beta *= bsdf_weight;
+            if (depth >= settings.max_depth)
+                break;
+            // Beside a camera's light paths (render/camera_light_paths.h) a
+            // non-delta shader choice at the first vertex hands the rest to
+            // them: its later lobes (Diffracted) or all of it, its light
+            // sampling included (All, where the first vertex takes no lobe
+            // either).
+            const bool all = settings.light_paths == LightPaths::All;
+            const bool first_beside_light_paths =
+                depth == 0 && settings.light_paths != LightPaths::Off;
+            if (first_beside_light_paths && all) {
+                path.surface_only = true;
+                lighting.set_enabled(false);
+            }
+            const vec3 d_in = path.d;
+            path.vertex_beta = Spectrum(0.0f);
+            const bool scattered =
+                scatter(scene, settings, Transport::Radiance, it, path, rng, diffraction_counters,
+                        &lighting, depth == 0 && first_lobe_splits > 1 ? &splits : nullptr,
+                        first_lobe_splits);
+            path.relays = nullptr;
+            // At a camera path's first vertex, a non-delta shader choice (whatever
+            // its own sample gave) also leaves in a connection direction.
+            if (depth == 0 && start.first_vertex && !is_black(path.vertex_beta) &&
+                !it.material->bsdf->is_delta()) {
+                EdgeConnection& c = *start.first_vertex;
+                c.set_point(scene, it.sp.p);
+                // A delta sample (a mixture's mirror part) is no connection's.
+                if (scattered && !path.specular)
+                    bsdf_weight = power_heuristic(path.prev_pdf, c.pdf(path.d));
+                const Spectrum part = first_vertex_connection(scene, settings, it, d_in, path, c,
+                                                              rng, counters, diffraction_counters);
+                radiance += part;
+                if (start.first_vertex_part)
+                    *start.first_vertex_part += part;
+                // The BSDF's direction is a path from the first vertex too: its
+                // first lobe gets the point's relays, as the connection's does.
+                if (c.has_pairs())
+                    path.relays = &c;
+            }
+            if (!scattered)
+                break;
+            if (first_beside_light_paths) {
+                lighting.set_enabled(true);
+                const bool handed_over = !path.specular && path.diffractions == 0;
+                if (handed_over && all)
+                    break;
+                path.surface_only = handed_over;
+            }
+            ++counters.bounce;
+            if (!survive_russian_roulette(settings, depth, 1.0f, path, rng))
+                break;
         }
+    };
+    trace_from(first, 0);
+    // The first lobe's other directions (PathStart::first_lobe_splits): each
+    // the rest of a path from there.
+    for (PathState& split : splits) {
         ++counters.bounce;
-        if (!survive_russian_roulette(settings, depth, 1.0f, path, rng))
-            break;
+        if (survive_russian_roulette(settings, 0, 1.0f, split, rng))
+            trace_from(split, 1);
     }
     return radiance;
 }

@@ -50,6 +50,9 @@ struct IntegratorSettings {
     /// its power. Only light rays split (render/scatter.h); a light-traced
     /// plane's use 1.
     int light_lobe_splits = 1;
+    /// Directions a camera path leaves its first lobe in (an edge the
+    /// camera sees), each with 1/n of the throughput; RenderSettings.
+    int camera_lobe_splits = 1;
     /// A path's next-event estimation at a lobe takes one light sample per
     /// this many of the lobe's edge pieces (at least one, at most
     /// kMaxLobeLightSamples), each with 1/n of the weight; 0: one sample.
@@ -83,6 +86,10 @@ struct PathStart {
     /// The sensor point's second-order relays (render/edge_connection.h)
     /// for a lobe at the first hit, or null.
     const EdgeConnection* relays = nullptr;
+    /// A lobe at the first hit is left in this many directions, each the
+    /// rest of a path from there with 1/n of the throughput (splitting; not
+    /// beside a camera's light paths, which count some of those paths).
+    int first_lobe_splits = 1;
 };
 
 /// Radiance arriving at o along -d (d: unit direction of the first ray).

@@ -99,7 +99,8 @@ void trace_light_ray(const detail::SceneData& scene, const IntegratorSettings& s
             splits.clear();
             const int diffractions = p.ray.diffractions;
             if (!scatter(scene, settings, Transport::Importance, it, p.ray, rng,
-                         diffraction_counters, observer.lighting(), &splits))
+                         diffraction_counters, observer.lighting(), &splits,
+                         settings.light_lobe_splits))
                 break;
             ++counters.bounce;
             if (p.ray.diffractions > diffractions && settings.light_lobe_splits > 1)

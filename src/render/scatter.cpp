@@ -147,14 +147,14 @@ bool scatter_at_surface(const Interaction& it, Transport mode, PathState& path, 
 
 bool scatter(const detail::SceneData& scene, const IntegratorSettings& settings, Transport mode,
              const Interaction& it, PathState& path, Rng& rng, DiffractionCounters* dc,
-             VertexLighting* lighting, std::vector<PathState>* splits) {
+             VertexLighting* lighting, std::vector<PathState>* splits, int split_directions) {
     if (scene.footprint && settings.diffraction) {
         diffraction::Lobe lobe;
         const double p_lobe = choose_lobe(*scene.footprint, *settings.diffraction, *it.material,
                                           it.sp.p, it.ng, path.o, path.d, path.diffractions,
                                           path.surface_only, lobe, path.beta, rng, *dc);
         if (p_lobe > 0.0) {
-            const int directions = splits ? std::max(1, settings.light_lobe_splits) : 1;
+            const int directions = splits ? std::max(1, split_directions) : 1;
             return scatter_through_lobe(scene, lobe, 1.0 / p_lobe, directions, path, rng, *dc,
                                         lighting, splits);
         }

@@ -90,13 +90,16 @@ class VertexLighting {
 /// updates `path` to the next ray. `lighting` may be null (no next-event
 /// estimation), `dc` when settings.diffraction is. Returns false when the
 /// path ends here (absorbed, no exit point, a sample that carries nothing).
-/// With `splits` (light rays: IntegratorSettings::light_lobe_splits = n >
-/// 1), a lobe is left in n directions drawn independently, each with 1/n
-/// of the throughput: `path` takes the first that carries something, the
-/// others are appended to `splits`.
+/// With `splits` and n = `split_directions` > 1 (light rays:
+/// IntegratorSettings::light_lobe_splits; a camera path's first lobe:
+/// camera_lobe_splits), a lobe is left in n directions drawn independently,
+/// each with 1/n of the throughput: `path` takes the first that carries
+/// something, the others are appended to `splits`. The vertex's next-event
+/// estimation is one, before them.
 bool scatter(const detail::SceneData& scene, const IntegratorSettings& settings, Transport mode,
              const Interaction& it, PathState& path, Rng& rng, DiffractionCounters* dc,
-             VertexLighting* lighting, std::vector<PathState>* splits = nullptr);
+             VertexLighting* lighting, std::vector<PathState>* splits = nullptr,
+             int split_directions = 1);
 
 /// Russian roulette after the path's (depth + 1)-th scattering event: from
 /// settings.russian_roulette_depth on, the path survives with probability

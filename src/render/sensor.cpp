@@ -66,6 +66,7 @@ class CameraSensor final : public Sensor {
         Spectrum connected(0.0f);
         start.first_vertex = connections_for(scene, settings, camera_, raster, counters);
         start.first_vertex_part = &connected;
+        start.first_lobe_splits = settings.camera_lobe_splits;
         const CameraRay ray = camera_.generate(raster);
         const Spectrum l = trace_path(scene, settings, ray.o, ray.d, rng, counters, dc, start);
         add_finite_mean(counters.carried_paths, l - connected);

@@ -13,6 +13,7 @@
 #include "render/diffraction_vertex.h"
 #include "render/integrator.h"
 #include "tests/render/render_stats.h"
+#include "tests/support/building_scenes.h"
 #include "tests/support/plane_quadrature.h"
 #include "tests/support/scene_builder.h"
 
@@ -540,4 +541,55 @@ TEST_CASE("radio: MIS and lobe sampling agree per region behind a long wall",
         // Power: a 60 % bias (double counting would be 100 %) is 3 errors.
         CHECK(diff.std_error() < 0.2 * level.mean());
     }
+}
+
+TEST_CASE("diffraction: a camera's first lobe split in n directions keeps its mean",
+          "[stat][render][diffraction]") {
+    // An orthographic camera straight above the front roof edge of a black
+    // diffracting building (test::add_black_building) on a grey ground lit
+    // by a point light in front of it: the image's lower half is the roof
+    // (z in [-5, -1]), which glows only through its lobes, with the light
+    // (the lobe's next-event estimation) and with the lit ground below the
+    // edge (its continuations). Split in 4 directions (RenderSettings::
+    // camera_lobe_splits, each with 1/4 of the throughput) the roof's mean
+    // must be the same as with one. (Without the 1/4 the continuations'
+    // part is 4 times higher.)
+    test::SceneBuilder b;
+    test::add_black_building(b);
+    b.quad(vec3(-60, 0, -60), vec3(0, 0, 120), vec3(120, 0, 0),
+           b.material(make_lambert(Spectrum(0.5f))));
+    b.orthographic_camera(vec3(0, 30, -5), vec3(0, -1, 0), vec3(0, 0, -1), 4.0f);
+    b.point_light(vec3(0, 5, -40), Spectrum(1000.0f));
+    b.data().defaults.diffraction.wavelength_m = 1.0;
+    b.data().defaults.diffraction.sigma_wavelengths = 1.0;
+    b.data().defaults.diffraction.far_field_wavelengths = 2.0;  // the roof is 15 m away
+    const auto scene = b.build();
+    const auto runs = [&](int splits, std::uint64_t seed0) {
+        RunningStats roof;
+        for (std::uint64_t k = 0; k < 8; ++k) {
+            RenderSettings s;
+            s.width = 16;
+            s.height = 16;
+            s.spp = 256;
+            s.max_depth = 2;
+            s.seed = seed0 + k;
+            s.camera_lobe_splits = splits;
+            const Image image = render(*scene, s);
+            double sum = 0.0;
+            for (int y = 8; y < 16; ++y)  // z in [-5, -1]: the roof
+                for (int x = 0; x < 16; ++x)
+                    sum += static_cast<double>(image.at(x, y, 0));
+            roof.add(sum / 128.0);
+        }
+        return roof;
+    };
+    const RunningStats one = runs(1, 1), four = runs(4, 101);
+    const TTestResult t = welch_t_test(four, one);
+    INFO("roof: one direction " << one.mean() << " +- " << one.std_error() << ", four "
+                                << four.mean() << " +- " << four.std_error()
+                                << " (p = " << t.p_value << ")");
+    CHECK(one.mean() > 0.0);
+    CHECK(t.p_value > 0.01);
+    // Power: a 25 % bias is four standard errors of the difference.
+    CHECK(std::hypot(one.std_error(), four.std_error()) < 0.06 * one.mean());
 }
