@@ -83,7 +83,8 @@ struct RenderSettings {
     /// this many directions, each with 1/n of the throughput: such an edge
     /// glows with the lit surfaces it bends towards the camera, found by
     /// the lobe's continuations (its next-event estimation stays one).
-    /// docs/DIFFRACTION.md, "Edges the camera sees".
+    /// (docs/DIFFRACTION.md, "Second order for cameras, and edges the
+    /// camera sees".)
     int camera_lobe_splits = 4;
     /// Replaces the scene's diffraction parameters field by field.
     DiffractionParameters diffraction;
