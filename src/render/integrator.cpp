@@ -185,7 +185,10 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
     std::vector<PathState> splits;  // the first lobe's other directions
     const int first_lobe_splits =
         settings.light_paths == LightPaths::Off ? std::max(1, start.first_lobe_splits) : 1;
-    const auto trace_from = [&](PathState& path, int first_depth) {
+    // Russian roulette compares a split path with its share (1/n) of the
+    // throughput, as a light ray's (light_tracer.cpp).
+    const float split_reference = 1.0f / static_cast<float>(first_lobe_splits);
+    const auto trace_from = [&](PathState& path, int first_depth, float reference) {
         for (int depth = first_depth;; ++depth) {
             const RayHit hit = scene.bvh.intersect(path.o, path.d);
             const bool counts = depth > 0 || start.first_emission;
@@ -251,17 +254,20 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
                 path.surface_only = handed_over;
             }
             ++counters.bounce;
-            if (!survive_russian_roulette(settings, depth, 1.0f, path, rng))
+            if (depth == 0 && path.diffractions > 0)
+                reference = split_reference;  // the first lobe was split
+            if (!survive_russian_roulette(settings, depth, reference, path, rng))
                 break;
         }
     };
-    trace_from(first, 0);
+    trace_from(first, 0, 1.0f);
     // The first lobe's other directions (PathStart::first_lobe_splits): each
     // the rest of a path from there.
     for (PathState& split : splits) {
         ++counters.bounce;
-        if (survive_russian_roulette(settings, 0, 1.0f, split, rng))
-            trace_from(split, 1);
+        split.relays = nullptr;  // (the main path's are cleared after its first hit)
+        if (survive_russian_roulette(settings, 0, split_reference, split, rng))
+            trace_from(split, 1, split_reference);
     }
     return radiance;
 }

@@ -553,7 +553,8 @@ TEST_CASE("diffraction: a camera's first lobe split in n directions keeps its me
     // edge (its continuations). Split in 4 directions (RenderSettings::
     // camera_lobe_splits, each with 1/4 of the throughput) the roof's mean
     // must be the same as with one. (Without the 1/4 the continuations'
-    // part is 4 times higher.)
+    // part is 4 times higher.) Max depth 4: Russian roulette runs (from
+    // the third event), comparing a split path with its share.
     test::SceneBuilder b;
     test::add_black_building(b);
     b.quad(vec3(-60, 0, -60), vec3(0, 0, 120), vec3(120, 0, 0),
@@ -564,23 +565,43 @@ TEST_CASE("diffraction: a camera's first lobe split in n directions keeps its me
     b.data().defaults.diffraction.sigma_wavelengths = 1.0;
     b.data().defaults.diffraction.far_field_wavelengths = 2.0;  // the roof is 15 m away
     const auto scene = b.build();
+    const auto settings = [](std::uint64_t seed, int splits) {
+        RenderSettings s;
+        s.width = 16;
+        s.height = 16;
+        s.spp = 256;
+        s.max_depth = 4;
+        s.seed = seed;
+        s.camera_lobe_splits = splits;
+        return s;
+    };
+    // Rows 8-15 (z in [-5, -1]) are the roof: black without diffraction;
+    // rows 0-7 the lit ground.
+    const auto row_mean = [](const Image& image, int y0, int y1) {
+        double sum = 0.0;
+        for (int y = y0; y < y1; ++y)
+            for (int x = 0; x < 16; ++x)
+                sum += static_cast<double>(image.at(x, y, 0));
+        return sum / (16.0 * (y1 - y0));
+    };
+    RenderSettings plain_settings = settings(1, 1);
+    plain_settings.spp = 4;
+    plain_settings.no_diffraction = true;
+    const Image plain = render(*scene, plain_settings);
+    REQUIRE(row_mean(plain, 8, 16) == 0.0);
+    REQUIRE(row_mean(plain, 0, 8) > 0.0);
+    // The same image for any thread count (the splits are traced in order,
+    // from the sample's own random numbers).
+    RenderSettings one_thread = settings(7, 4), three_threads = settings(7, 4);
+    one_thread.spp = three_threads.spp = 16;
+    one_thread.threads = 1;
+    three_threads.threads = 3;
+    const Image a = render(*scene, one_thread), c = render(*scene, three_threads);
+    CHECK(a.pixels == c.pixels);
     const auto runs = [&](int splits, std::uint64_t seed0) {
         RunningStats roof;
-        for (std::uint64_t k = 0; k < 8; ++k) {
-            RenderSettings s;
-            s.width = 16;
-            s.height = 16;
-            s.spp = 256;
-            s.max_depth = 2;
-            s.seed = seed0 + k;
-            s.camera_lobe_splits = splits;
-            const Image image = render(*scene, s);
-            double sum = 0.0;
-            for (int y = 8; y < 16; ++y)  // z in [-5, -1]: the roof
-                for (int x = 0; x < 16; ++x)
-                    sum += static_cast<double>(image.at(x, y, 0));
-            roof.add(sum / 128.0);
-        }
+        for (std::uint64_t k = 0; k < 8; ++k)
+            roof.add(row_mean(render(*scene, settings(seed0 + k, splits)), 8, 16));
         return roof;
     };
     const RunningStats one = runs(1, 1), four = runs(4, 101);
