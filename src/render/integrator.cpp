@@ -134,16 +134,22 @@ Spectrum emission_seen(const detail::SceneData& scene, const IntegratorSettings&
 // arrived at along d_in and left through its shader with throughput
 // path.vertex_beta, traced as a path of its own whose paths of two or more
 // segments share the power heuristic with the BSDF's (one-segment paths,
-// emission it meets, are the BSDF's and the light sampling's).
+// emission it meets, are the BSDF's and the light sampling's). Its three
+// numbers are `choice_numbers` (stratified over the pixel) or, if null,
+// drawn from rng.
 Spectrum first_vertex_connection(const detail::SceneData& scene, const IntegratorSettings& settings,
                                  const Interaction& it, const vec3& d_in, const PathState& path,
-                                 EdgeConnection& connection, Rng& rng, RayCounters& counters,
-                                 DiffractionCounters* dc) {
-    const double u_entry = rng.uniform_double();
-    const glm::dvec2 u(rng.uniform_double(), rng.uniform_double());
+                                 EdgeConnection& connection, const glm::dvec3* choice_numbers,
+                                 Rng& rng, RayCounters& counters, DiffractionCounters* dc) {
+    glm::dvec3 choice;
+    if (choice_numbers)
+        choice = *choice_numbers;
+    else
+        for (int i = 0; i < 3; ++i)
+            choice[i] = rng.uniform_double();
     vec3 w;
     float pdf = 0.0f;
-    if (!connection.sample(u_entry, u, w, pdf))
+    if (!connection.sample(choice.x, {choice.y, choice.z}, w, pdf))
         return Spectrum(0.0f);
     const Bsdf& bsdf = *it.material->bsdf;
     const vec3 wo_local = it.frame.to_local(-d_in), wi_local = it.frame.to_local(w);
@@ -235,7 +241,8 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
                 if (scattered && !path.specular)
                     bsdf_weight = power_heuristic(path.prev_pdf, c.pdf(path.d));
                 const Spectrum part = first_vertex_connection(scene, settings, it, d_in, path, c,
-                                                              rng, counters, diffraction_counters);
+                                                              start.first_vertex_choice, rng,
+                                                              counters, diffraction_counters);
                 radiance += part;
                 if (start.first_vertex_part)
                     *start.first_vertex_part += part;

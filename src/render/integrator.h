@@ -80,6 +80,9 @@ struct PathStart {
     /// non-delta shader choice, one more direction is drawn from them and
     /// combined with the BSDF's by the power heuristic, as at a cell.
     EdgeConnection* first_vertex = nullptr;
+    /// The three numbers its direction is drawn from (the pixel sample's
+    /// stratified ones, core/pixel_positions.h), or null: the path's stream.
+    const glm::dvec3* first_vertex_choice = nullptr;
     /// Receives what first_vertex's directions carried (part of the
     /// result), for --stats; may be null.
     Spectrum* first_vertex_part = nullptr;

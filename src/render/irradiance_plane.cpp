@@ -72,8 +72,9 @@ EdgeConnection* connections_for(const detail::SceneData& scene, const Integrator
 }  // namespace
 
 Spectrum IrradiancePlane::sample(const detail::SceneData& scene, const IntegratorSettings& settings,
-                                 vec2 r, Rng& rng, RayCounters& counters,
+                                 const PixelSample& sample, Rng& rng, RayCounters& counters,
                                  DiffractionCounters* dc) const {
+    const vec2 r = sample.raster;
     const vec3 x = point(r);
     const vec3 n(normal_);
     const bool hemisphere = hemisphere_;
@@ -134,11 +135,10 @@ Spectrum IrradiancePlane::sample(const detail::SceneData& scene, const Integrato
 
     Spectrum e_connection(0.0f);
     if (connection && !connection->empty()) {
-        const double u_entry = rng.uniform_double();
-        const glm::dvec2 uc(rng.uniform_double(), rng.uniform_double());
+        const glm::dvec3& uc = sample.choice;  // (stratified over the cell)
         vec3 wc;
         float pdf_c = 0.0f;
-        const float c = connection->sample(u_entry, uc, wc, pdf_c) ? response(wc) : 0.0f;
+        const float c = connection->sample(uc.x, {uc.y, uc.z}, wc, pdf_c) ? response(wc) : 0.0f;
         if (c > 0.0f) {
             PathStart cs;
             cs.specular = false;

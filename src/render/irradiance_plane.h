@@ -16,6 +16,7 @@
 // on the +up edge); sizes in metres, world coordinates.
 #pragma once
 
+#include "core/pixel_positions.h"
 #include "core/rng.h"
 #include "fsdiff/scene.h"
 #include "render/integrator.h"
@@ -31,9 +32,12 @@ class IrradiancePlane {
     int rows() const { return cells_.y; }
     /// World point at raster position r (r.x in [0, columns), r.y in [0, rows)).
     vec3 point(vec2 r) const;
-    /// One sample of the irradiance (W m^-2, per channel) at raster position r.
-    Spectrum sample(const detail::SceneData& scene, const IntegratorSettings& settings, vec2 r,
-                    Rng& rng, RayCounters& counters, DiffractionCounters* dc) const;
+    /// One sample of the irradiance (W m^-2, per channel) at the pixel
+    /// sample's raster position (its connection numbers draw the cell's
+    /// edge connection).
+    Spectrum sample(const detail::SceneData& scene, const IntegratorSettings& settings,
+                    const PixelSample& sample, Rng& rng, RayCounters& counters,
+                    DiffractionCounters* dc) const;
     /// Where the segment o + t d, 0 < t < t_max, crosses the rectangle:
     /// the cell index (row-major) and the estimator's factor 1 / A (planar
     /// mode, front-side crossings only) or 1 / (A |cos|) (whole sphere);

@@ -120,8 +120,8 @@ bool measure(const detail::SceneData& scene, const IntegratorSettings& integrato
         film.set_all(cells);
         return true;
     }
-    const PixelEstimator estimate = [&](vec2 raster, Rng& rng, WorkCounters& c) {
-        return sensor.estimate(scene, integrator, raster, rng, c.rays, &c.diffraction);
+    const PixelEstimator estimate = [&](const PixelSample& sample, Rng& rng, WorkCounters& c) {
+        return sensor.estimate(scene, integrator, sample, rng, c.rays, &c.diffraction);
     };
     bool finished = false;
     arena.execute([&] { finished = render_tiles(estimate, seed, spp, film, progress); });

@@ -60,14 +60,15 @@ class CameraSensor final : public Sensor {
     std::vector<std::string> channels() const override { return {"R", "G", "B"}; }
 
     Spectrum estimate(const detail::SceneData& scene, const IntegratorSettings& settings,
-                      vec2 raster, Rng& rng, RayCounters& counters,
+                      const PixelSample& sample, Rng& rng, RayCounters& counters,
                       DiffractionCounters* dc) const override {
         PathStart start;
         Spectrum connected(0.0f);
-        start.first_vertex = connections_for(scene, settings, camera_, raster, counters);
+        start.first_vertex = connections_for(scene, settings, camera_, sample.raster, counters);
+        start.first_vertex_choice = &sample.choice;
         start.first_vertex_part = &connected;
         start.first_lobe_splits = settings.camera_lobe_splits;
-        const CameraRay ray = camera_.generate(raster);
+        const CameraRay ray = camera_.generate(sample.raster);
         const Spectrum l = trace_path(scene, settings, ray.o, ray.d, rng, counters, dc, start);
         add_finite_mean(counters.carried_paths, l - connected);
         add_finite_mean(counters.carried_connections, connected);
@@ -97,9 +98,9 @@ class IrradiancePlaneSensor final : public Sensor {
     std::vector<std::string> channels() const override { return {"E"}; }
 
     Spectrum estimate(const detail::SceneData& scene, const IntegratorSettings& settings,
-                      vec2 raster, Rng& rng, RayCounters& counters,
+                      const PixelSample& sample, Rng& rng, RayCounters& counters,
                       DiffractionCounters* dc) const override {
-        return plane_.sample(scene, settings, raster, rng, counters, dc);
+        return plane_.sample(scene, settings, sample, rng, counters, dc);
     }
 
     const IrradiancePlane* light_traced_plane() const override {

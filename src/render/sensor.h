@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/math.h"
+#include "core/pixel_positions.h"
 #include "core/rng.h"
 #include "fsdiff/render.h"
 #include "render/camera.h"
@@ -37,10 +38,11 @@ class Sensor {
     int height() const { return height_; }
     /// The film's channels: {"R", "G", "B"} or {"E"}.
     virtual std::vector<std::string> channels() const = 0;
-    /// One estimate at raster position `raster` with the pixel sample's own
-    /// random stream, per channel, in the sensor's unit.
+    /// One estimate of pixel sample `sample` (its raster position and its
+    /// edge connection's numbers) with the sample's own random stream, per
+    /// channel, in the sensor's unit.
     virtual Spectrum estimate(const detail::SceneData& scene, const IntegratorSettings& settings,
-                              vec2 raster, Rng& rng, RayCounters& counters,
+                              const PixelSample& sample, Rng& rng, RayCounters& counters,
                               DiffractionCounters* dc) const = 0;
     /// Non-null when the sensor is measured by light tracing onto this
     /// plane instead of per pixel sample.

@@ -62,11 +62,14 @@ struct TileGrid {
                     static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(width) + x;
                 dvec3 sum(0.0);
                 const glm::dvec2 shift = pixel_shift(seed, pixel);
+                const glm::dvec3 choice = choice_shift(seed, pixel);
                 for (int s = s0; s < s1; ++s) {
-                    Rng rng = Rng::for_sample(seed, pixel, static_cast<std::uint64_t>(s));
-                    const vec2 raster =
-                        inside_pixel(x, y, pixel_offset(shift, static_cast<std::uint64_t>(s)));
-                    const Spectrum l = estimate(raster, rng, counters);
+                    const auto index = static_cast<std::uint64_t>(s);
+                    Rng rng = Rng::for_sample(seed, pixel, index);
+                    PixelSample sample;
+                    sample.raster = inside_pixel(x, y, pixel_offset(shift, index));
+                    sample.choice = choice_numbers(choice, index);
+                    const Spectrum l = estimate(sample, rng, counters);
                     if (is_finite(l)) {
                         sum += dvec3(l);
                         counters.sample_max = std::max(counters.sample_max, channel_mean(l));

@@ -3,7 +3,8 @@
 // (small radio maps), each tile's samples into ranges that threads share.
 //
 // A pixel's samples lie at the points of a randomly shifted R2 sequence
-// (core/pixel_positions.h), not at independent positions.
+// (core/pixel_positions.h), not at independent positions, and their
+// connection numbers are a shifted R3 sequence.
 //
 // Determinism: each pixel sample draws from its own random stream (core/rng.h,
 // seed, pixel index, sample index), its position from the pixel's shift and
@@ -17,15 +18,18 @@
 #include <functional>
 
 #include "core/math.h"
+#include "core/pixel_positions.h"
 #include "core/rng.h"
 #include "render/film.h"
 #include "render/render_progress.h"
 
 namespace fsdiff {
 
-/// One pixel sample at raster position `raster` (pixel + its offset),
-/// with the sample's own stream; the counters are the work item's.
-using PixelEstimator = std::function<Spectrum(vec2 raster, Rng& rng, WorkCounters& counters)>;
+/// One pixel sample (its raster position and connection numbers,
+/// core/pixel_positions.h) with the sample's own stream; the counters are
+/// the work item's.
+using PixelEstimator =
+    std::function<Spectrum(const PixelSample& sample, Rng& rng, WorkCounters& counters)>;
 
 /// Writes the mean of `spp` samples of `estimate` into every pixel of
 /// `film`. Call inside the task arena that bounds the threads. Returns

@@ -57,3 +57,53 @@ TEST_CASE(
     const double independent = std::sqrt(area * (1.0 - area) / n);
     CHECK(means.std_dev() < 0.45 * independent);
 }
+
+TEST_CASE("connection numbers: inside the unit cube, the same for the same seed, pixel and index",
+          "[rng]") {
+    for (std::uint64_t pixel = 0; pixel < 256; ++pixel) {
+        const glm::dvec3 shift = choice_shift(7, pixel);
+        REQUIRE(shift == choice_shift(7, pixel));
+        // Their own stream: not the position's shift.
+        REQUIRE(glm::dvec2(shift) != pixel_shift(7, pixel));
+        for (std::uint64_t s : {0ull, 1ull, 63ull, 1000ull, (1ull << 24) - 1})
+            for (int i = 0; i < 3; ++i) {
+                const double c = choice_numbers(shift, s)[i];
+                REQUIRE(c >= 0.0);
+                REQUIRE(c < 1.0);
+            }
+    }
+    CHECK(choice_shift(7, 3) != choice_shift(8, 3));
+    const double below_one = std::nextafter(1.0, 0.0);
+    const glm::dvec3 last = choice_numbers(glm::dvec3(below_one), 0);
+    CHECK(last.x < 1.0);
+    CHECK(last.z < 1.0);
+}
+
+TEST_CASE(
+    "connection numbers: a pixel's mean is unbiased, with less noise than independent numbers",
+    "[rng]") {
+    // Like a connection: the first number picks one of two entries (0.3 /
+    // 0.7), the other two place a point whose value jumps along a line
+    // (each entry its own). Over 4000 pixels the mean of 64 samples equals
+    // the integral 0.3 * 0.475 + 0.7 * 0.3; its spread between pixels is
+    // 0.36 of the binomial spread of independent numbers (measured).
+    const int pixels = 4000, n = 64;
+    const auto value = [](const glm::dvec3& u) {
+        if (u.x < 0.3)
+            return below_line(vec2(static_cast<float>(u.y), static_cast<float>(u.z)));
+        return u.z < 0.6 * u.y ? 1.0 : 0.0;
+    };
+    const double integral = 0.3 * 0.475 + 0.7 * 0.3;
+    RunningStats means;
+    for (int px = 0; px < pixels; ++px) {
+        const glm::dvec3 shift = choice_shift(11, static_cast<std::uint64_t>(px));
+        double sum = 0;
+        for (int s = 0; s < n; ++s)
+            sum += value(choice_numbers(shift, static_cast<std::uint64_t>(s)));
+        means.add(sum / n);
+    }
+    INFO("mean " << means.mean() << " +- " << means.std_error() << ", spread " << means.std_dev()
+                 << " against independent " << std::sqrt(integral * (1.0 - integral) / n));
+    CHECK(t_test(means, integral).p_value > 1e-4);
+    CHECK(means.std_dev() < 0.5 * std::sqrt(integral * (1.0 - integral) / n));
+}
