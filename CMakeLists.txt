@@ -76,6 +76,7 @@ fsdiff_add_layer(render src/render
             src/render/edge_connection.cpp
             src/render/integrator.cpp
             src/render/irradiance_plane.cpp
+            src/render/pixel_connections.cpp
             src/render/sensor.cpp
             src/render/film.cpp
             src/render/tile_scheduler.cpp
@@ -186,6 +187,7 @@ if(FSDIFF_BUILD_TESTS)
       tests/support/fraunhofer_reference.cpp
       tests/support/gauss_legendre.cpp
       tests/unit/pixel_positions_test.cpp
+      tests/unit/pixel_connections_test.cpp
       tests/unit/rng_test.cpp
       tests/unit/warp_test.cpp
       tests/unit/targeted_exit_test.cpp

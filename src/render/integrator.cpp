@@ -9,6 +9,7 @@
 #include "render/direct_light.h"
 #include "render/edge_connection.h"
 #include "render/interaction.h"
+#include "render/pixel_connections.h"
 #include "render/scatter.h"
 
 namespace fsdiff {
@@ -233,9 +234,10 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
             path.relays = nullptr;
             // At a camera path's first vertex, a non-delta shader choice (whatever
             // its own sample gave) also leaves in a connection direction.
-            if (depth == 0 && start.first_vertex && !is_black(path.vertex_beta) &&
-                !it.material->bsdf->is_delta()) {
-                EdgeConnection& c = *start.first_vertex;
+            EdgeConnection* const at_first =
+                depth == 0 && start.first_vertex ? start.first_vertex->at(it.sp.p, it.ng) : nullptr;
+            if (at_first && !is_black(path.vertex_beta) && !it.material->bsdf->is_delta()) {
+                EdgeConnection& c = *at_first;
                 c.set_point(scene, it.sp.p);
                 // A delta sample (a mixture's mirror part) is no connection's.
                 if (scattered && !path.specular)

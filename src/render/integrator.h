@@ -25,6 +25,7 @@ struct RayCounters {
 struct DiffractionConfig;
 struct DiffractionCounters;
 class EdgeConnection;
+class PixelConnections;
 
 /// The most light samples a lobe's next-event estimation takes.
 constexpr int kMaxLobeLightSamples = 8;
@@ -76,10 +77,11 @@ struct PathStart {
     /// the first direction for paths of two or more segments.
     float continuation_weight = 1.0f;
     /// A camera path's edge connections at its first vertex (prepared for
-    /// its pixel, render/sensor.cpp), or null: where that vertex is a
-    /// non-delta shader choice, one more direction is drawn from them and
-    /// combined with the BSDF's by the power heuristic, as at a cell.
-    EdgeConnection* first_vertex = nullptr;
+    /// its pixel, render/pixel_connections.h: those of the surface the
+    /// vertex lies on), or null: where that vertex is a non-delta shader
+    /// choice, one more direction is drawn from them and combined with the
+    /// BSDF's by the power heuristic, as at a cell.
+    PixelConnections* first_vertex = nullptr;
     /// The three numbers its direction is drawn from (the pixel sample's
     /// stratified ones, core/pixel_positions.h), or null: the path's stream.
     const glm::dvec3* first_vertex_choice = nullptr;

@@ -5,51 +5,40 @@
 #include "fsdiff/error.h"
 #include "render/edge_connection.h"
 #include "render/interaction.h"
+#include "render/pixel_connections.h"
 
 namespace fsdiff {
 
 namespace {
 
-// A camera's edge connections (--connections with a camera): for each
-// pixel, prepared on its first sample at the first hit of the ray through
-// its centre (just off the surface, on the camera's side) when that hit's
-// shader is not a delta one (with pairs at connection order 2, as at a
-// cell: render/edge_connection.h), and reused for the pixel's next samples
-// on that thread; deterministic per pixel for any thread count.
-struct PixelConnections {
+// A camera's edge connections (--connections with a camera): prepared for
+// each pixel on its first sample (render/pixel_connections.h) and reused
+// for the pixel's next samples on that thread; deterministic per pixel for
+// any thread count.
+struct PixelConnectionCache {
     std::uint64_t render_id = 0;
     const Camera* camera = nullptr;
     glm::ivec2 pixel{-1};
     bool usable = false;
-    EdgeConnection connection;
+    PixelConnections connections;
 };
 
-EdgeConnection* connections_for(const detail::SceneData& scene, const IntegratorSettings& settings,
-                                const Camera& camera, vec2 raster, RayCounters& counters) {
+PixelConnections* connections_for(const detail::SceneData& scene,
+                                  const IntegratorSettings& settings, const Camera& camera,
+                                  vec2 raster, RayCounters& counters) {
     if (!connections_enabled(scene, settings))  // (render() refuses them with light paths)
         return nullptr;
-    thread_local PixelConnections cache;
+    thread_local PixelConnectionCache cache;
     const glm::ivec2 pixel(static_cast<int>(std::floor(raster.x)),
                            static_cast<int>(std::floor(raster.y)));
     if (cache.render_id != settings.render_id || cache.camera != &camera || cache.pixel != pixel) {
         cache.render_id = settings.render_id;
         cache.camera = &camera;
         cache.pixel = pixel;
-        cache.usable = false;
-        const CameraRay ray = camera.generate(vec2(pixel) + 0.5f);
-        ++counters.camera;
-        const RayHit hit = scene.bvh.intersect(ray.o, ray.d);
-        if (hit.valid()) {
-            const Interaction it = make_interaction(scene, hit);
-            if (!it.material->bsdf->is_delta()) {
-                cache.connection.prepare(scene, connection_beam(settings),
-                                         offset_ray_origin(it.sp, it.ng, -ray.d), counters, true,
-                                         settings.connection_order >= 2);
-                cache.usable = !cache.connection.empty();
-            }
-        }
+        cache.connections.prepare(scene, settings, camera, pixel, counters);
+        cache.usable = cache.connections.usable();
     }
-    return cache.usable ? &cache.connection : nullptr;
+    return cache.usable ? &cache.connections : nullptr;
 }
 
 class CameraSensor final : public Sensor {
