@@ -4,7 +4,8 @@
     python3 tools/camera_shadow_noise.py SCENE.gltf [--spp N] [--ref-spp M] [--plain-spp P]
                                          [--lit-floor F] [--modes off,diffracted]
                                          [--reference diffracted] [--fsdiff BIN[,BIN...]]
-                                         [--reference-fsdiff BIN] [-- EXTRA RENDER ARGS]
+                                         [--reference-fsdiff BIN] [--seeds A,B[,C,D...]]
+                                         [-- EXTRA RENDER ARGS]
 
 Renders SCENE's camera with --no-diffraction at --plain-spp (which pixels
 are black without diffraction: enough samples that a pixel straddling a
@@ -12,8 +13,8 @@ shadow's border is not taken for black), once at --ref-spp in the
 --reference mode with --reference-fsdiff (default: the last of --fsdiff,
 the newest; the reference says which of those pixels diffraction lights,
 so it must come from the binary that lights the most of them),
-and twice (seeds 1 and 2) at --spp for each mode in --modes and each
-binary in --fsdiff (one after the other in one run, so that their CPU times
+and twice (seeds 1 and 2, or each pair of --seeds) at --spp for each
+mode in --modes and each binary in --fsdiff (one after the other in one run, so that their CPU times
 compare). A mode is a --light-paths mode (off, diffracted, all), or
 `connections` (`--connections mis`, no light paths). "Bent" pixels: black
 without diffraction, and in the reference above --lit-floor times the
@@ -80,6 +81,8 @@ def main():
     ap.add_argument("--reference", default="diffracted")
     ap.add_argument("--plain-spp", type=int, default=1024)
     ap.add_argument("--lit-floor", type=float, default=1e-6)
+    ap.add_argument("--seeds", default="1,2",
+                    help="pairs of seeds A,B[,C,D...]: each pair one row per mode and binary")
     here = os.path.dirname(os.path.abspath(__file__))
     ap.add_argument("--fsdiff", default=os.path.join(here, "..", "build", "release", "fsdiff"))
     ap.add_argument("--reference-fsdiff", default=None)
@@ -98,18 +101,22 @@ def main():
               "reference (%d spp, %.0f CPU s; above %.3g = %g x the median lit pixel)" %
               (a.scene, plain.size, (plain == 0).sum(), a.plain_spp, bent.sum(), a.ref_spp,
                ref_cpu, floor, a.lit_floor))
-        print("%-14s %6s %7s %7s %7s %7s %7s %8s | %7s %7s %7s" %
+        print("%-22s %6s %7s %7s %7s %7s %7s %8s | %7s %7s %7s" %
               ("mode", "CPU s", "zero 1", "zero 2", "relRMS", "pix RMS", "pix med", "mean/ref",
                "lit RMS", "lit pix", "lit m/r"))
-        for mode in a.modes.split(","):
+        seeds = [int(s) for s in a.seeds.split(",")]
+        pairs = list(zip(seeds[0::2], seeds[1::2]))
+        for mode, pair in ((m, p) for m in a.modes.split(",") for p in pairs):
             for k, binary in enumerate(binaries):
                 runs = [render(binary, a.scene, os.path.join(tmp, "%s%d.exr" % (mode, s)), a.spp,
-                               s, mode_args(mode) + extra) for s in (1, 2)]
+                               s, mode_args(mode) + extra) for s in pair]
                 (e1, c1), (e2, c2) = runs
                 rms, prms, med, mean = noise(e1, e2, bent)
                 lrms, lprms, _, lmean = noise(e1, e2, lit)
                 label = mode if len(binaries) == 1 else "%s [%d]" % (mode, k)
-                print("%-14s %6.1f %7.3f %7.3f %7.3f %7.3f %7.3f %8.3f | %7.3f %7.3f %7.3f" %
+                if len(pairs) > 1:
+                    label += " %d,%d" % pair
+                print("%-22s %6.1f %7.3f %7.3f %7.3f %7.3f %7.3f %8.3f | %7.3f %7.3f %7.3f" %
                       (label, c1 + c2, np.mean(e1[bent] == 0), np.mean(e2[bent] == 0), rms, prms,
                        med, mean / max(np.mean(ref[bent]), 1e-300), lrms, lprms,
                        lmean / max(np.mean(ref[lit]), 1e-300)))
