@@ -2,13 +2,14 @@
 // (--connections with a camera; docs/ALGORITHM.md section 6b).
 //
 // Prepared once per pixel (render/sensor.cpp caches them per thread) at
-// the first hits of 17 probe rays through the pixel: its centre, then
-// the centres of a 4 x 4 grid of its sixteenths. A probe whose hit lies on the plane of
-// an earlier probe's hit shares that probe's connections, so a pixel that
-// sees one surface prepares once, at its centre. A pixel straddling a
-// silhouette (a roof's edge with the ground beyond it) prepares for each
-// surface it sees: the connections of a roof point serve the ground behind
-// it badly or not at all (their edges are not the ground point's).
+// the first hits of 17 probe rays through the pixel: its centre, then the
+// centres of a 4 x 4 grid of its sixteenths. A probe whose hit lies on the
+// plane of an earlier probe's hit shares that probe's connections, so a
+// pixel that sees one surface prepares once, at its centre. A pixel
+// straddling a silhouette (a roof's edge with the ground beyond it)
+// prepares for each surface it sees: the connections of a roof point serve
+// the ground behind it badly or not at all (their edges are not the ground
+// point's).
 //
 // A sample's first hit at p takes the connections of the probe on p's
 // plane, else of the probe nearest p. The choice depends on the pixel and
