@@ -16,7 +16,9 @@
 // (1 / g3^i, g3 the real root of g^4 = g + 1) with a second random shift
 // of the pixel's, so that a pixel's N connections spread over the edges
 // and along them in proportion instead of by chance (docs/DESIGN.md,
-// "Stratified connections").
+// "Stratified connections"); the draw of the connection's path from its
+// second-order relays at its first lobe has three more (dimensions 4-6 of
+// R6, a third shift).
 //
 // Frame: the offset is in raster units, [0, 1)^2 from the pixel's corner.
 #pragma once
@@ -33,14 +35,18 @@ namespace fsdiff {
 /// pixel sample's (indices < kMaxSpp = 2^24) and no camera light path's
 /// (render/camera_light_paths.h, 2^32) for any seed.
 constexpr std::uint64_t kPixelShiftStream = std::uint64_t{1} << 33;
-/// The stream of a pixel's shift of its connection numbers (next to it).
+/// The streams of a pixel's shifts of its connection numbers and of its
+/// relay numbers (next to it).
 constexpr std::uint64_t kChoiceShiftStream = kPixelShiftStream + 1;
+constexpr std::uint64_t kRelayShiftStream = kPixelShiftStream + 2;
 
-/// One pixel sample: its raster position (pixel + offset) and three
-/// numbers in [0, 1)^3 for its sensor's edge connection.
+/// One pixel sample: its raster position (pixel + offset), three numbers
+/// in [0, 1)^3 for its sensor's edge connection, and three for that
+/// connection's path's draw from its relays at its first lobe.
 struct PixelSample {
     vec2 raster{0.0f};
     glm::dvec3 choice{0.0};
+    glm::dvec3 relay{0.0};
 };
 
 /// The pixel's random shift under user seed `seed`.
@@ -64,21 +70,33 @@ inline vec2 pixel_offset(glm::dvec2 shift, std::uint64_t index) {
     return {frac(x), frac(y)};
 }
 
-/// The pixel's random shift of its connection numbers under seed `seed`.
-inline glm::dvec3 choice_shift(std::uint64_t seed, std::uint64_t pixel) {
-    Rng rng = Rng::for_sample(seed, pixel, kChoiceShiftStream);
+/// The pixel's random shift of three numbers from stream `stream`
+/// (kChoiceShiftStream, kRelayShiftStream) under seed `seed`.
+inline glm::dvec3 shift3(std::uint64_t seed, std::uint64_t pixel, std::uint64_t stream) {
+    Rng rng = Rng::for_sample(seed, pixel, stream);
     const double a = rng.uniform_double();
     const double b = rng.uniform_double();
     return {a, b, rng.uniform_double()};
 }
 
-/// Sample `index`'s connection numbers, [0, 1)^3.
-inline glm::dvec3 choice_numbers(glm::dvec3 shift, std::uint64_t index) {
-    constexpr double kG = 1.22074408460575947536;  // real root of g^4 = g + 1
-    constexpr double kA1 = 1.0 / kG, kA2 = kA1 / kG, kA3 = kA2 / kG;
+/// The connection numbers' sequence: R3, 1 / g^i for i = 1, 2, 3, g the
+/// real root of g^4 = g + 1.
+constexpr double kR3 = 1.22074408460575947536;
+constexpr glm::dvec3 kChoiceSteps(1.0 / kR3, 1.0 / (kR3 * kR3), 1.0 / (kR3 * kR3 * kR3));
+/// The relay numbers' sequence: dimensions 4 to 6 of R6, 1 / g^i for
+/// i = 4, 5, 6, g the real root of g^7 = g + 1 (not a shifted copy of the
+/// connection's: with one, the second edge's point moved in step with the
+/// first's, docs/DIFFRACTION.md).
+constexpr double kR6 = 1.1127756842787055;
+constexpr double kR6_4 = kR6 * kR6 * kR6 * kR6;
+constexpr glm::dvec3 kRelaySteps(1.0 / kR6_4, 1.0 / (kR6_4 * kR6), 1.0 / (kR6_4 * kR6 * kR6));
+
+/// Sample `index`'s point frac(shift + index * steps) of a shifted
+/// sequence, [0, 1)^3.
+inline glm::dvec3 sequence3(glm::dvec3 shift, glm::dvec3 steps, std::uint64_t index) {
     const double s = static_cast<double>(index);  // exact to ~1e-9, as above
     const auto frac = [](double v) { return std::min(v - std::floor(v), 0x1.fffffffffffffp-1); };
-    return {frac(shift.x + s * kA1), frac(shift.y + s * kA2), frac(shift.z + s * kA3)};
+    return {frac(shift.x + s * steps.x), frac(shift.y + s * steps.y), frac(shift.z + s * steps.z)};
 }
 
 }  // namespace fsdiff

@@ -136,15 +136,15 @@ Spectrum emission_seen(const detail::SceneData& scene, const IntegratorSettings&
 // path.vertex_beta, traced as a path of its own whose paths of two or more
 // segments share the power heuristic with the BSDF's (one-segment paths,
 // emission it meets, are the BSDF's and the light sampling's). Its three
-// numbers are `choice_numbers` (stratified over the pixel) or, if null,
-// drawn from rng.
+// numbers, and its relays' at its first lobe, are the pixel sample's
+// `numbers` (stratified over the pixel) or, if null, drawn from rng.
 Spectrum first_vertex_connection(const detail::SceneData& scene, const IntegratorSettings& settings,
                                  const Interaction& it, const vec3& d_in, const PathState& path,
-                                 EdgeConnection& connection, const glm::dvec3* choice_numbers,
-                                 Rng& rng, RayCounters& counters, DiffractionCounters* dc) {
+                                 EdgeConnection& connection, const PixelSample* numbers, Rng& rng,
+                                 RayCounters& counters, DiffractionCounters* dc) {
     glm::dvec3 choice;
-    if (choice_numbers)
-        choice = *choice_numbers;
+    if (numbers)
+        choice = numbers->choice;
     else
         for (int i = 0; i < 3; ++i)
             choice[i] = rng.uniform_double();
@@ -163,6 +163,7 @@ Spectrum first_vertex_connection(const detail::SceneData& scene, const Integrato
     start.first_emission = false;
     start.continuation_weight = power_heuristic(pdf, bsdf.pdf(wo_local, wi_local));
     start.relays = connection.has_pairs() ? &connection : nullptr;
+    start.relay_choice = start.relays && numbers ? &numbers->relay : nullptr;
     // Its first hit is the camera path's second vertex: one scattering
     // event fewer (else its longest paths would be counted by it alone).
     IntegratorSettings rest = settings;
@@ -186,6 +187,7 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
     first.prev_pdf = start.pdf;
     first.prev_p = o;
     first.relays = start.relays;
+    first.relay_choice = start.relay_choice;
     PathLighting lighting(scene, settings, rng, counters, radiance);
     ++counters.camera;
     float bsdf_weight = 1.0f;       // the first vertex's BSDF direction against its connections'
@@ -232,6 +234,7 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
                         &lighting, depth == 0 && first_lobe_splits > 1 ? &splits : nullptr,
                         first_lobe_splits);
             path.relays = nullptr;
+            path.relay_choice = nullptr;
             // At a camera path's first vertex, a non-delta shader choice (whatever
             // its own sample gave) also leaves in a connection direction.
             EdgeConnection* const at_first =
@@ -243,7 +246,7 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
                 if (scattered && !path.specular)
                     bsdf_weight = power_heuristic(path.prev_pdf, c.pdf(path.d));
                 const Spectrum part = first_vertex_connection(scene, settings, it, d_in, path, c,
-                                                              start.first_vertex_choice, rng,
+                                                              start.first_vertex_numbers, rng,
                                                               counters, diffraction_counters);
                 radiance += part;
                 if (start.first_vertex_part)

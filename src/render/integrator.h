@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "core/math.h"
+#include "core/pixel_positions.h"
 #include "core/rng.h"
 #include "fsdiff/render.h"
 #include "render/scene_data.h"
@@ -82,15 +83,19 @@ struct PathStart {
     /// choice, one more direction is drawn from them and combined with the
     /// BSDF's by the power heuristic, as at a cell.
     PixelConnections* first_vertex = nullptr;
-    /// The three numbers its direction is drawn from (the pixel sample's
-    /// stratified ones, core/pixel_positions.h), or null: the path's stream.
-    const glm::dvec3* first_vertex_choice = nullptr;
+    /// The pixel sample whose stratified numbers (core/pixel_positions.h)
+    /// draw that direction and its path's relays, or null: the path's
+    /// stream.
+    const PixelSample* first_vertex_numbers = nullptr;
     /// Receives what first_vertex's directions carried (part of the
     /// result), for --stats; may be null.
     Spectrum* first_vertex_part = nullptr;
     /// The sensor point's second-order relays (render/edge_connection.h)
     /// for a lobe at the first hit, or null.
     const EdgeConnection* relays = nullptr;
+    /// The three numbers that draw from those relays (the pixel sample's),
+    /// or null: the path's stream.
+    const glm::dvec3* relay_choice = nullptr;
     /// A lobe at the first hit is left in this many directions, each the
     /// rest of a path from there with 1/n of the throughput (splitting; not
     /// beside a camera's light paths, which count some of those paths).

@@ -145,6 +145,7 @@ Spectrum IrradiancePlane::sample(const detail::SceneData& scene, const Integrato
             cs.first_emission = false;
             cs.continuation_weight = only_connections ? 1.0f : power_heuristic(pdf_c, pdf_of(wc));
             cs.relays = relays;
+            cs.relay_choice = relays ? &sample.relay : nullptr;  // (stratified over the cell)
             e_connection = (c / pdf_c) * trace_path(scene, settings, x, wc, rng, counters, dc, cs);
         }
     }

@@ -11,16 +11,21 @@ namespace fsdiff {
 namespace {
 
 // The lobe's continuation drawn from the mixture (1 - kRelayShare) lobe +
-// kRelayShare relays, weighted by the mixture's density. Its `pdf` (for
+// kRelayShare relays (a relay's direction from `relay_choice` if not
+// null), weighted by the mixture's density. Its `pdf` (for
 // MIS against light sampling where the ray meets an emitter) is the lobe's
 // own, as the lobe's next-event estimation weighs itself with (the two
 // weights must sum to 1; the mixture's density is positive wherever the
 // lobe's is).
 bool sample_lobe_or_relay(const diffraction::Lobe& lobe, double scale, const EdgeConnection& relays,
-                          Rng& rng, LobeContinuation& out) {
+                          const glm::dvec3* relay_choice, Rng& rng, LobeContinuation& out) {
     const bool from_relay = rng.uniform() < static_cast<float>(kRelayShare);
-    const double u_select = rng.uniform_double();
-    const glm::dvec2 u(rng.uniform_double(), rng.uniform_double());
+    double u_select = rng.uniform_double();
+    glm::dvec2 u(rng.uniform_double(), rng.uniform_double());
+    if (from_relay && relay_choice) {
+        u_select = relay_choice->x;
+        u = {relay_choice->y, relay_choice->z};
+    }
     vec3 d;
     if (from_relay) {
         float pdf = 0.0f;
@@ -101,7 +106,7 @@ bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lob
     bool any = false;
     for (int i = 0; i < directions; ++i) {
         LobeContinuation next;
-        if (!(relays ? sample_lobe_or_relay(lobe, scale, *relays, rng, next)
+        if (!(relays ? sample_lobe_or_relay(lobe, scale, *relays, path.relay_choice, rng, next)
                      : sample_lobe_direction(lobe, scale / directions, rng, next)))
             continue;
         PathState out = arriving;

@@ -59,6 +59,9 @@ struct PathState {
     /// there draws its continuation from the mixture (1 - kRelayShare) lobe
     /// + kRelayShare relays. Null otherwise.
     const EdgeConnection* relays = nullptr;
+    /// The three numbers that draw from the relays there (the pixel
+    /// sample's, core/pixel_positions.h), or null: the path's stream.
+    const glm::dvec3* relay_choice = nullptr;
 };
 
 /// A lobe's exit point (diffraction::Lobe::sample_exit_point) and the

@@ -54,7 +54,7 @@ class CameraSensor final : public Sensor {
         PathStart start;
         Spectrum connected(0.0f);
         start.first_vertex = connections_for(scene, settings, camera_, sample.raster, counters);
-        start.first_vertex_choice = &sample.choice;
+        start.first_vertex_numbers = &sample;
         start.first_vertex_part = &connected;
         start.first_lobe_splits = settings.camera_lobe_splits;
         const CameraRay ray = camera_.generate(sample.raster);

@@ -62,13 +62,15 @@ struct TileGrid {
                     static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(width) + x;
                 dvec3 sum(0.0);
                 const glm::dvec2 shift = pixel_shift(seed, pixel);
-                const glm::dvec3 choice = choice_shift(seed, pixel);
+                const glm::dvec3 choice = shift3(seed, pixel, kChoiceShiftStream);
+                const glm::dvec3 relay = shift3(seed, pixel, kRelayShiftStream);
                 for (int s = s0; s < s1; ++s) {
                     const auto index = static_cast<std::uint64_t>(s);
                     Rng rng = Rng::for_sample(seed, pixel, index);
                     PixelSample sample;
                     sample.raster = inside_pixel(x, y, pixel_offset(shift, index));
-                    sample.choice = choice_numbers(choice, index);
+                    sample.choice = sequence3(choice, kChoiceSteps, index);
+                    sample.relay = sequence3(relay, kRelaySteps, index);
                     const Spectrum l = estimate(sample, rng, counters);
                     if (is_finite(l)) {
                         sum += dvec3(l);

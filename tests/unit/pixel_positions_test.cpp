@@ -58,52 +58,81 @@ TEST_CASE(
     CHECK(means.std_dev() < 0.45 * independent);
 }
 
-TEST_CASE("connection numbers: inside the unit cube, the same for the same seed, pixel and index",
-          "[rng]") {
-    for (std::uint64_t pixel = 0; pixel < 256; ++pixel) {
-        const glm::dvec3 shift = choice_shift(7, pixel);
-        REQUIRE(shift == choice_shift(7, pixel));
-        // Their own stream: not the position's shift.
-        REQUIRE(glm::dvec2(shift) != pixel_shift(7, pixel));
-        for (std::uint64_t s : {0ull, 1ull, 63ull, 1000ull, (1ull << 24) - 1})
-            for (int i = 0; i < 3; ++i) {
-                const double c = choice_numbers(shift, s)[i];
-                REQUIRE(c >= 0.0);
-                REQUIRE(c < 1.0);
-            }
-    }
-    CHECK(choice_shift(7, 3) != choice_shift(8, 3));
+TEST_CASE(
+    "connection and relay numbers: inside the unit cube, the same for the same seed, pixel "
+    "and index",
+    "[rng]") {
+    for (const std::uint64_t stream : {kChoiceShiftStream, kRelayShiftStream})
+        for (std::uint64_t pixel = 0; pixel < 256; ++pixel) {
+            const glm::dvec3 shift = shift3(7, pixel, stream);
+            REQUIRE(shift == shift3(7, pixel, stream));
+            // Their own streams: not the position's shift, nor each other's.
+            REQUIRE(glm::dvec2(shift) != pixel_shift(7, pixel));
+            REQUIRE(shift3(7, pixel, kChoiceShiftStream) != shift3(7, pixel, kRelayShiftStream));
+            for (const glm::dvec3& steps : {kChoiceSteps, kRelaySteps})
+                for (std::uint64_t s : {0ull, 1ull, 63ull, 1000ull, (1ull << 24) - 1})
+                    for (int i = 0; i < 3; ++i) {
+                        const double c = sequence3(shift, steps, s)[i];
+                        REQUIRE(c >= 0.0);
+                        REQUIRE(c < 1.0);
+                    }
+        }
+    CHECK(shift3(7, 3, kChoiceShiftStream) != shift3(8, 3, kChoiceShiftStream));
     const double below_one = std::nextafter(1.0, 0.0);
-    const glm::dvec3 last = choice_numbers(glm::dvec3(below_one), 0);
+    const glm::dvec3 last = sequence3(glm::dvec3(below_one), kChoiceSteps, 0);
     CHECK(last.x < 1.0);
     CHECK(last.z < 1.0);
 }
+
+namespace {
+
+// The spread between 4000 pixels of the mean of 64 samples of `value`
+// (of a sample's connection and relay numbers), against the binomial
+// spread of independent numbers; checks the mean is `integral`.
+double spread_over_binomial(double integral,
+                            double (*value)(const glm::dvec3& choice, const glm::dvec3& relay)) {
+    const int pixels = 4000, n = 64;
+    RunningStats means;
+    for (int px = 0; px < pixels; ++px) {
+        const auto pixel = static_cast<std::uint64_t>(px);
+        const glm::dvec3 c = shift3(11, pixel, kChoiceShiftStream);
+        const glm::dvec3 r = shift3(11, pixel, kRelayShiftStream);
+        double sum = 0;
+        for (int s = 0; s < n; ++s) {
+            const auto index = static_cast<std::uint64_t>(s);
+            sum += value(sequence3(c, kChoiceSteps, index), sequence3(r, kRelaySteps, index));
+        }
+        means.add(sum / n);
+    }
+    const double binomial = std::sqrt(integral * (1.0 - integral) / n);
+    INFO("mean " << means.mean() << " +- " << means.std_error() << ", spread " << means.std_dev()
+                 << " against independent " << binomial);
+    CHECK(t_test(means, integral).p_value > 1e-4);
+    return means.std_dev() / binomial;
+}
+
+}  // namespace
 
 TEST_CASE(
     "connection numbers: a pixel's mean is unbiased, with less noise than independent numbers",
     "[rng]") {
     // Like a connection: the first number picks one of two entries (0.3 /
     // 0.7), the other two place a point whose value jumps along a line
-    // (each entry its own). Over 4000 pixels the mean of 64 samples equals
-    // the integral 0.3 * 0.475 + 0.7 * 0.3; its spread between pixels is
-    // 0.36 of the binomial spread of independent numbers (measured).
-    const int pixels = 4000, n = 64;
-    const auto value = [](const glm::dvec3& u) {
-        if (u.x < 0.3)
-            return below_line(vec2(static_cast<float>(u.y), static_cast<float>(u.z)));
-        return u.z < 0.6 * u.y ? 1.0 : 0.0;
-    };
-    const double integral = 0.3 * 0.475 + 0.7 * 0.3;
-    RunningStats means;
-    for (int px = 0; px < pixels; ++px) {
-        const glm::dvec3 shift = choice_shift(11, static_cast<std::uint64_t>(px));
-        double sum = 0;
-        for (int s = 0; s < n; ++s)
-            sum += value(choice_numbers(shift, static_cast<std::uint64_t>(s)));
-        means.add(sum / n);
-    }
-    INFO("mean " << means.mean() << " +- " << means.std_error() << ", spread " << means.std_dev()
-                 << " against independent " << std::sqrt(integral * (1.0 - integral) / n));
-    CHECK(t_test(means, integral).p_value > 1e-4);
-    CHECK(means.std_dev() < 0.5 * std::sqrt(integral * (1.0 - integral) / n));
+    // (each entry its own). The mean of 64 samples equals the integral
+    // 0.3 * 0.475 + 0.7 * 0.3; its spread between pixels is 0.36 of the
+    // binomial spread of independent numbers (measured).
+    const double connection =
+        spread_over_binomial(0.3 * 0.475 + 0.7 * 0.3, [](const glm::dvec3& u, const glm::dvec3&) {
+            if (u.x < 0.3)
+                return below_line(vec2(static_cast<float>(u.y), static_cast<float>(u.z)));
+            return u.z < 0.6 * u.y ? 1.0 : 0.0;
+        });
+    CHECK(connection < 0.5);
+    // A relay's point against the connection's (the second edge's against
+    // the first's): were the relay numbers a shifted copy of the
+    // connection's, relay.x - choice.x would be one number per pixel and
+    // the spread sqrt(p (1 - p)), 8 times the binomial one. Measured 0.74.
+    const double joint = spread_over_binomial(
+        0.5, [](const glm::dvec3& c, const glm::dvec3& r) { return r.x < c.x ? 1.0 : 0.0; });
+    CHECK(joint < 0.9);
 }
