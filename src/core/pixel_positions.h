@@ -49,13 +49,6 @@ struct PixelSample {
     glm::dvec3 relay{0.0};
 };
 
-/// The pixel's random shift under user seed `seed`.
-inline glm::dvec2 pixel_shift(std::uint64_t seed, std::uint64_t pixel) {
-    Rng rng = Rng::for_sample(seed, pixel, kPixelShiftStream);
-    const double a = rng.uniform_double();
-    return {a, rng.uniform_double()};
-}
-
 /// Sample `index`'s offset in its pixel, [0, 1)^2.
 inline vec2 pixel_offset(glm::dvec2 shift, std::uint64_t index) {
     constexpr double kG = 1.32471795724474602596;  // plastic number
@@ -90,6 +83,12 @@ constexpr glm::dvec3 kChoiceSteps(1.0 / kR3, 1.0 / (kR3 * kR3), 1.0 / (kR3 * kR3
 constexpr double kR6 = 1.1127756842787055;
 constexpr double kR6_4 = kR6 * kR6 * kR6 * kR6;
 constexpr glm::dvec3 kRelaySteps(1.0 / kR6_4, 1.0 / (kR6_4 * kR6), 1.0 / (kR6_4 * kR6 * kR6));
+
+/// The pixel's random shift of its positions under user seed `seed`: the
+/// first two numbers of its stream.
+inline glm::dvec2 pixel_shift(std::uint64_t seed, std::uint64_t pixel) {
+    return glm::dvec2(shift3(seed, pixel, kPixelShiftStream));
+}
 
 /// Sample `index`'s point frac(shift + index * steps) of a shifted
 /// sequence, [0, 1)^3.

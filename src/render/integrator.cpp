@@ -137,17 +137,12 @@ Spectrum emission_seen(const detail::SceneData& scene, const IntegratorSettings&
 // segments share the power heuristic with the BSDF's (one-segment paths,
 // emission it meets, are the BSDF's and the light sampling's). Its three
 // numbers, and its relays' at its first lobe, are the pixel sample's
-// `numbers` (stratified over the pixel) or, if null, drawn from rng.
+// `numbers` (stratified over the pixel).
 Spectrum first_vertex_connection(const detail::SceneData& scene, const IntegratorSettings& settings,
                                  const Interaction& it, const vec3& d_in, const PathState& path,
-                                 EdgeConnection& connection, const PixelSample* numbers, Rng& rng,
+                                 EdgeConnection& connection, const PixelSample& numbers, Rng& rng,
                                  RayCounters& counters, DiffractionCounters* dc) {
-    glm::dvec3 choice;
-    if (numbers)
-        choice = numbers->choice;
-    else
-        for (int i = 0; i < 3; ++i)
-            choice[i] = rng.uniform_double();
+    const glm::dvec3& choice = numbers.choice;
     vec3 w;
     float pdf = 0.0f;
     if (!connection.sample(choice.x, {choice.y, choice.z}, w, pdf))
@@ -163,7 +158,7 @@ Spectrum first_vertex_connection(const detail::SceneData& scene, const Integrato
     start.first_emission = false;
     start.continuation_weight = power_heuristic(pdf, bsdf.pdf(wo_local, wi_local));
     start.relays = connection.has_pairs() ? &connection : nullptr;
-    start.relay_choice = start.relays && numbers ? &numbers->relay : nullptr;
+    start.relay_choice = start.relays ? &numbers.relay : nullptr;
     // Its first hit is the camera path's second vertex: one scattering
     // event fewer (else its longest paths would be counted by it alone).
     IntegratorSettings rest = settings;
@@ -246,7 +241,7 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
                 if (scattered && !path.specular)
                     bsdf_weight = power_heuristic(path.prev_pdf, c.pdf(path.d));
                 const Spectrum part = first_vertex_connection(scene, settings, it, d_in, path, c,
-                                                              start.first_vertex_numbers, rng,
+                                                              *start.first_vertex_numbers, rng,
                                                               counters, diffraction_counters);
                 radiance += part;
                 if (start.first_vertex_part)
@@ -278,6 +273,7 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
     for (PathState& split : splits) {
         ++counters.bounce;
         split.relays = nullptr;  // (the main path's are cleared after its first hit)
+        split.relay_choice = nullptr;
         if (survive_russian_roulette(settings, 0, split_reference, split, rng))
             trace_from(split, 1, split_reference);
     }

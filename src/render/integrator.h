@@ -84,8 +84,8 @@ struct PathStart {
     /// BSDF's by the power heuristic, as at a cell.
     PixelConnections* first_vertex = nullptr;
     /// The pixel sample whose stratified numbers (core/pixel_positions.h)
-    /// draw that direction and its path's relays, or null: the path's
-    /// stream.
+    /// draw that direction and its path's relays; not null where
+    /// first_vertex is not.
     const PixelSample* first_vertex_numbers = nullptr;
     /// Receives what first_vertex's directions carried (part of the
     /// result), for --stats; may be null.
