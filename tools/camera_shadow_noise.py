@@ -4,7 +4,8 @@
     python3 tools/camera_shadow_noise.py SCENE.gltf [--spp N] [--ref-spp M] [--plain-spp P]
                                          [--lit-floor F] [--modes off,diffracted]
                                          [--reference diffracted] [--fsdiff BIN[,BIN...]]
-                                         [--reference-fsdiff BIN] [--seeds A,B[,C,D...]]
+                                         [--reference-fsdiff BIN] [--reference-image EXR]
+                                         [--seeds A,B[,C,D...]]
                                          [-- EXTRA RENDER ARGS]
 
 Renders SCENE's camera with --no-diffraction at --plain-spp (which pixels
@@ -12,7 +13,8 @@ are black without diffraction: enough samples that a pixel straddling a
 shadow's border is not taken for black), once at --ref-spp in the
 --reference mode with --reference-fsdiff (default: the last of --fsdiff,
 the newest; the reference says which of those pixels diffraction lights,
-so it must come from the binary that lights the most of them),
+so it must come from the binary that lights the most of them; or read
+from --reference-image, rendered before with the same extra arguments),
 and twice (seeds 1 and 2, or each pair of --seeds) at --spp for each
 mode in --modes and each binary in --fsdiff (one after the other in one run, so that their CPU times
 compare). A mode is a --light-paths mode (off, diffracted, all), or
@@ -48,10 +50,13 @@ def render(fsdiff, scene, out, spp, seed, extra):
     subprocess.run([fsdiff, "render", scene, "--spp", str(spp), "--seed", str(seed), "-o", out,
                     "-q", *extra], check=True)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    with OpenEXR.File(out) as f:
+    return load(out), (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def load(path):
+    with OpenEXR.File(path) as f:
         # OpenEXR 3 groups R, G, B into one "RGB" channel of shape (h, w, 3).
-        img = np.array(f.channels()["RGB"].pixels, dtype=np.float64).mean(axis=-1)
-    return img, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        return np.array(f.channels()["RGB"].pixels, dtype=np.float64).mean(axis=-1)
 
 
 def mode_args(mode):
@@ -86,21 +91,28 @@ def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap.add_argument("--fsdiff", default=os.path.join(here, "..", "build", "release", "fsdiff"))
     ap.add_argument("--reference-fsdiff", default=None)
+    ap.add_argument("--reference-image", default=None,
+                    help="an EXR of the reference rendered before (e.g. at 2048 spp, with the "
+                    "same extra arguments), instead of rendering one at --ref-spp")
     a = ap.parse_args(argv)
     binaries = a.fsdiff.split(",")
     with tempfile.TemporaryDirectory() as tmp:
         reference_binary = a.reference_fsdiff or binaries[-1]
         plain, _ = render(reference_binary, a.scene, os.path.join(tmp, "plain.exr"), a.plain_spp, 0,
                           ["--no-diffraction", *extra])
-        ref, ref_cpu = render(reference_binary, a.scene, os.path.join(tmp, "ref.exr"), a.ref_spp, 9,
-                              mode_args(a.reference) + extra)
+        if a.reference_image:
+            ref, ref_cpu = load(a.reference_image), 0.0
+        else:
+            ref, ref_cpu = render(reference_binary, a.scene, os.path.join(tmp, "ref.exr"),
+                                  a.ref_spp, 9, mode_args(a.reference) + extra)
         lit = plain > 0
         floor = a.lit_floor * np.median(plain[lit]) if lit.any() else 0.0
         bent = (plain == 0) & (ref > floor)
         print("%s: %d pixels, %d black without diffraction (%d spp), %d of them lit by it in the "
-              "reference (%d spp, %.0f CPU s; above %.3g = %g x the median lit pixel)" %
-              (a.scene, plain.size, (plain == 0).sum(), a.plain_spp, bent.sum(), a.ref_spp,
-               ref_cpu, floor, a.lit_floor))
+              "reference (%s; above %.3g = %g x the median lit pixel)" %
+              (a.scene, plain.size, (plain == 0).sum(), a.plain_spp, bent.sum(),
+               a.reference_image or "%d spp, %.0f CPU s" % (a.ref_spp, ref_cpu), floor,
+               a.lit_floor))
         print("%-22s %6s %7s %7s %7s %7s %7s %8s | %7s %7s %7s" %
               ("mode", "CPU s", "zero 1", "zero 2", "relRMS", "pix RMS", "pix med", "mean/ref",
                "lit RMS", "lit pix", "lit m/r"))

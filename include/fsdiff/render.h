@@ -86,6 +86,12 @@ struct RenderSettings {
     /// (docs/DIFFRACTION.md, "Second order for cameras, and edges the
     /// camera sees".)
     int camera_lobe_splits = 4;
+    /// That lobe also connects to this many points where rays of the
+    /// lights at a point meet lit, non-diffracting surfaces (the lit ground
+    /// the edge bends towards the camera), combined with the continuations
+    /// by MIS (docs/ALGORITHM.md section 6, "Lit surfaces through an edge
+    /// the camera sees"); 0: none.
+    int camera_lobe_lit_points = 4;
     /// Replaces the scene's diffraction parameters field by field.
     DiffractionParameters diffraction;
     /// Render as if no material had diffraction enabled.

@@ -65,6 +65,11 @@ CLI::App* add_render_command(CLI::App& app, RenderOptions& o) {
                     "(one edge), or 2 (also pairs of edges where no single edge connects: over a "
                     "roof, round two corners; default)")
         ->check(CLI::Range(1, 2));
+    cmd->add_option("--lit-points", o.settings.camera_lobe_lit_points,
+                    "Points on lit surfaces (found by rays from point and spot lights) that a "
+                    "diffraction lobe the camera sees connects to, beside its own directions "
+                    "(cameras only; default 4, 0: none)")
+        ->check(CLI::Range(0, 64));
     const std::map<std::string, LightPaths> light_paths{
         {"all", LightPaths::All}, {"diffracted", LightPaths::Diffracted}, {"off", LightPaths::Off}};
     cmd->add_option("--light-paths", o.settings.light_paths,

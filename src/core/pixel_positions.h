@@ -18,7 +18,10 @@
 // and along them in proportion instead of by chance (docs/DESIGN.md,
 // "Stratified connections"); the draw of the connection's path from its
 // second-order relays at its first lobe has three more (dimensions 4-6 of
-// R6, a third shift).
+// R6, a third shift). A camera's first lobe's lit points (light rays
+// drawn to lit surfaces, render/integrator.cpp) take theirs from one more
+// shift of R3, the k-th of a sample's m at index * m + k, so that the
+// pixel's N m points spread over the lights' directions as one sequence.
 //
 // Frame: the offset is in raster units, [0, 1)^2 from the pixel's corner.
 #pragma once
@@ -39,14 +42,19 @@ constexpr std::uint64_t kPixelShiftStream = std::uint64_t{1} << 33;
 /// relay numbers (next to it).
 constexpr std::uint64_t kChoiceShiftStream = kPixelShiftStream + 1;
 constexpr std::uint64_t kRelayShiftStream = kPixelShiftStream + 2;
+constexpr std::uint64_t kLitPointShiftStream = kPixelShiftStream + 3;
 
 /// One pixel sample: its raster position (pixel + offset), three numbers
-/// in [0, 1)^3 for its sensor's edge connection, and three for that
-/// connection's path's draw from its relays at its first lobe.
+/// in [0, 1)^3 for its sensor's edge connection, three for that
+/// connection's path's draw from its relays at its first lobe, and what
+/// its lit points' numbers come from (lit_point_numbers): the pixel's
+/// shift for them and the sample's index in its pixel.
 struct PixelSample {
     vec2 raster{0.0f};
     glm::dvec3 choice{0.0};
     glm::dvec3 relay{0.0};
+    glm::dvec3 lit_shift{0.0};
+    std::uint64_t index = 0;
 };
 
 /// Sample `index`'s offset in its pixel, [0, 1)^2.
@@ -96,6 +104,14 @@ inline glm::dvec3 sequence3(glm::dvec3 shift, glm::dvec3 steps, std::uint64_t in
     const double s = static_cast<double>(index);  // exact to ~1e-9, as above
     const auto frac = [](double v) { return std::min(v - std::floor(v), 0x1.fffffffffffffp-1); };
     return {frac(shift.x + s * steps.x), frac(shift.y + s * steps.y), frac(shift.z + s * steps.z)};
+}
+
+/// The three numbers of lit point k of the m that `sample` takes (a light,
+/// a direction from it): point index * m + k of R3 under the pixel's
+/// lit-point shift.
+inline glm::dvec3 lit_point_numbers(const PixelSample& sample, int k, int m) {
+    return sequence3(sample.lit_shift, kChoiceSteps,
+                     sample.index * static_cast<std::uint64_t>(m) + static_cast<std::uint64_t>(k));
 }
 
 }  // namespace fsdiff

@@ -33,12 +33,46 @@ int lobe_light_samples(const diffraction::Lobe& lobe, int per) {
     return std::clamp((pieces + per - 1) / per, 1, kMaxLobeLightSamples);
 }
 
+// The two densities per unit area with which a surface point y (normal ng;
+// world, m) on a lit point's path is reached: by a ray of `light` (chosen
+// with probability pmf) and by the lobe's continuation from its exit point
+// e, drawn with density lobe_pdf per unit solid angle there. A light not at
+// a point shoots no such ray (0).
+struct LitPointDensities {
+    float light_ray = 0, lobe = 0;
+};
+LitPointDensities lit_point_densities(const Light& light, float pmf, const vec3& y, const vec3& ng,
+                                      const vec3& e, float lobe_pdf) {
+    LitPointDensities p;
+    const LightAnchor anchor = light.anchor();
+    const vec3 to_e = e - y;
+    const float d2 = glm::dot(to_e, to_e);
+    if (d2 > 0.0f)
+        p.lobe = lobe_pdf * std::abs(glm::dot(ng, to_e)) / (d2 * std::sqrt(d2));
+    if (!light.is_delta() || anchor.at_infinity)
+        return p;
+    const vec3 from_light = y - anchor.position;
+    const float r2 = glm::dot(from_light, from_light);
+    if (!(r2 > 0.0f))
+        return p;
+    const vec3 d = from_light / std::sqrt(r2);
+    p.light_ray = pmf * light.emission_direction_pdf(d) * std::abs(glm::dot(ng, d)) / r2;
+    return p;
+}
+
 // Next-event estimation of a camera or sensor path at each vertex type.
 class PathLighting final : public VertexLighting {
   public:
     PathLighting(const detail::SceneData& scene, const IntegratorSettings& settings, Rng& rng,
-                 RayCounters& counters, Spectrum& radiance)
-        : scene_(scene), settings_(settings), rng_(rng), counters_(counters), radiance_(radiance) {}
+                 RayCounters& counters, Spectrum& radiance, int lit_points,
+                 const PixelSample* numbers)
+        : scene_(scene),
+          settings_(settings),
+          rng_(rng),
+          counters_(counters),
+          radiance_(radiance),
+          lit_points_(lit_points),
+          numbers_(numbers) {}
 
     // g per unit solid angle is g_xi cos(theta_o); the lobe's own density
     // per unit solid angle is pdf_xi cos(theta_o) (lobe.h).
@@ -53,7 +87,7 @@ class PathLighting final : public VertexLighting {
         // A delta light's sample takes no MIS weight: the lobe's density
         // (the costly part of the response) is then not asked for.
         bool delta = false;
-        const auto place = [&](const Light& light) {
+        const auto place = [&](const Light& light, float) {
             const LightAnchor anchor = light.anchor();
             delta = light.is_delta();
             if (!delta || anchor.at_infinity)
@@ -88,22 +122,123 @@ class PathLighting final : public VertexLighting {
         const Bsdf& bsdf = *it.material->bsdf;
         if (bsdf.is_delta() || !enabled())
             return;
-        const auto origin = [&](const vec3& wi) { return offset_ray_origin(it.sp, it.ng, wi); };
-        const auto respond = [&](const vec3& wi) {
+        // After a lobe that also connected to lit points, a light at a point
+        // seen from a surface those connections reach is shared with them.
+        const bool shared = path.lit_point_directions > 0 && !it.material->diffraction;
+        const auto place = [&](const Light& light, float pmf) {
+            if (!shared)
+                return LightingPoint{it.sp.p, 1.0f};
+            const LitPointDensities p =
+                lit_point_densities(light, pmf, it.sp.p, it.ng, path.prev_p, path.prev_pdf);
+            if (!(p.light_ray > 0.0f))
+                return LightingPoint{it.sp.p, 1.0f};  // no light ray reaches y
+            return LightingPoint{it.sp.p, power_heuristic(path.lit_point_directions * p.lobe,
+                                                          lit_points_ * p.light_ray)};
+        };
+        const auto origin = [&](const vec3&, const vec3& wi) {
+            return offset_ray_origin(it.sp, it.ng, wi);
+        };
+        const auto respond = [&](const vec3&, const vec3& wi) {
             const vec3 wi_local = it.frame.to_local(wi);
             return VertexResponse{bsdf.eval(wo_local, wi_local), bsdf.pdf(wo_local, wi_local)};
         };
-        radiance_ += path.beta * sample_direct_light(scene_, settings_.strategy, it.sp.p, origin,
-                                                     respond, rng_, counters_);
+        radiance_ += path.beta * sample_direct_light_placed(scene_, settings_.strategy, place,
+                                                            origin, respond, rng_, counters_);
+    }
+
+    // Lit points (docs/ALGORITHM.md section 6, "Lit surfaces through an edge
+    // the camera sees"): `lit_points_` times, a light at a point, a ray from
+    // it to the surface point y it meets (a non-diffracting, non-delta
+    // surface: that ray's density for y is then known), the lobe evaluated
+    // towards y from an exit point aimed at it, and the shadow ray between
+    // them. Each is combined by the power heuristic (per unit area at y)
+    // with the `directions` continuations, which reach y and take a light
+    // sample there (at_surface above).
+    bool at_lobe_lit_points(const diffraction::Lobe& lobe, int exit_attempts, double scale,
+                            int directions, const PathState& path) override {
+        if (!lit_points_here_ || lit_points_ <= 0 || !enabled() ||
+            settings_.strategy != Strategy::Mis || settings_.max_depth < 2)
+            return false;
+        Spectrum sum(0.0f);
+        for (int k = 0; k < lit_points_; ++k) {
+            // (Stratified over the pixel where the path has its numbers.)
+            const vec3 u = numbers_ ? vec3(lit_point_numbers(*numbers_, k, lit_points_))
+                                    : vec3(rng_.uniform(), rng_.uniform(), rng_.uniform());
+            sum += lit_point(lobe, exit_attempts, scale, directions,
+                             glm::min(u, vec3(0x1.fffffep-1f)));
+        }
+        radiance_ += path.beta * sum / static_cast<float>(lit_points_);
+        return true;
     }
 
     /// Off at a vertex whose light paths are another strategy's.
     void set_enabled(bool on) { on_ = on; }
+    /// Whether a lobe at the coming vertex takes the path's lit points.
+    void set_lit_points_here(bool on) { lit_points_here_ = on; }
 
   private:
     bool enabled() const {
         return on_ && settings_.strategy != Strategy::BsdfOnly && !scene_.light_sampler.empty();
     }
+
+    // One lit point's contribution without the path's throughput; `u` draws
+    // the light (x) and the ray's direction (y, z).
+    Spectrum lit_point(const diffraction::Lobe& lobe, int exit_attempts, double scale,
+                       int directions, const vec3& u) {
+        const std::size_t index = scene_.light_sampler.sample(u.x);
+        const float pmf = scene_.light_sampler.pmf(index);
+        const Light& light = *scene_.lights[index];
+        if (!light.is_delta() || light.anchor().at_infinity)
+            return Spectrum(0.0f);
+        const EmissionSample ray =
+            light.sample_emission(vec2(0.0f), vec2(u.y, u.z), vec3(0.0f), 0.0f);
+        if (is_black(ray.power))
+            return Spectrum(0.0f);
+        ++counters_.bounce;
+        const RayHit hit = scene_.bvh.intersect(ray.o, ray.d);
+        if (!hit.valid())
+            return Spectrum(0.0f);
+        const Interaction y = make_interaction(scene_, hit);
+        const Bsdf& bsdf = *y.material->bsdf;
+        if (y.material->diffraction || bsdf.is_delta())
+            return Spectrum(0.0f);
+        const TargetedExit exit = targeted_exit(lobe, exit_attempts, y.sp.p, rng_);
+        if (!(exit.factor > 0.0f))
+            return Spectrum(0.0f);
+        const vec3 to_y = y.sp.p - exit.point;
+        const float d2 = glm::dot(to_y, to_y);
+        if (!(d2 > 0.0f))
+            return Spectrum(0.0f);
+        const vec3 w = to_y / std::sqrt(d2);
+        const glm::dvec3 wd(w);
+        const double cos_o = glm::dot(wd, lobe.aperture().d);
+        if (!(cos_o > 0.0))
+            return Spectrum(0.0f);
+        const glm::dvec2 xi = lobe.to_xi(wd);
+        const double g = lobe.eval(xi) * cos_o * scale;
+        if (!(g > 0.0))
+            return Spectrum(0.0f);
+        const Spectrum f = bsdf.eval(y.frame.to_local(-w), y.frame.to_local(-ray.d));
+        if (is_black(f))
+            return Spectrum(0.0f);
+        // The light's ray met y first; the exit point's segment to it remains.
+        const vec3 target = offset_ray_origin(y.sp, y.ng, -w);
+        ++counters_.shadow;
+        if (scene_.bvh.occluded(exit.point, target - exit.point, 1.0f))
+            return Spectrum(0.0f);
+        const LitPointDensities p = lit_point_densities(light, pmf, y.sp.p, y.ng, exit.point,
+                                                        static_cast<float>(lobe.pdf(xi) * cos_o));
+        if (!(p.light_ray > 0.0f))
+            return Spectrum(0.0f);
+        // The light's intensity towards y over r^2 (its power per ray times
+        // the direction's density), the lobe's value per unit area at y.
+        const float r2 = hit.t * hit.t;
+        const Spectrum li = ray.power * (light.emission_direction_pdf(ray.d) / r2);
+        const float g_area = static_cast<float>(g) * std::abs(glm::dot(y.ng, w)) / d2;
+        const float weight = power_heuristic(lit_points_ * p.light_ray, directions * p.lobe);
+        return f * li * (exit.factor * g_area * weight / p.light_ray);
+    }
+
     bool on_ = true;
 
     const detail::SceneData& scene_;
@@ -111,6 +246,9 @@ class PathLighting final : public VertexLighting {
     Rng& rng_;
     RayCounters& counters_;
     Spectrum& radiance_;
+    int lit_points_;              // per lobe that takes them (PathStart::first_lobe_lit_points)
+    const PixelSample* numbers_;  // their numbers' source, or null: the path's stream
+    bool lit_points_here_ = false;
 };
 
 // Emission of the area light the path hit, MIS-weighted against the
@@ -183,7 +321,8 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
     first.prev_p = o;
     first.relays = start.relays;
     first.relay_choice = start.relay_choice;
-    PathLighting lighting(scene, settings, rng, counters, radiance);
+    PathLighting lighting(scene, settings, rng, counters, radiance, start.first_lobe_lit_points,
+                          start.first_vertex_numbers);
     ++counters.camera;
     float bsdf_weight = 1.0f;       // the first vertex's BSDF direction against its connections'
     std::vector<PathState> splits;  // the first lobe's other directions
@@ -224,6 +363,7 @@ Spectrum trace_path(const detail::SceneData& scene, const IntegratorSettings& se
             }
             const vec3 d_in = path.d;
             path.vertex_beta = Spectrum(0.0f);
+            lighting.set_lit_points_here(depth == 0);
             const bool scattered =
                 scatter(scene, settings, Transport::Radiance, it, path, rng, diffraction_counters,
                         &lighting, depth == 0 && first_lobe_splits > 1 ? &splits : nullptr,

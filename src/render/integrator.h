@@ -55,6 +55,8 @@ struct IntegratorSettings {
     /// Directions a camera path leaves its first lobe in (an edge the
     /// camera sees), each with 1/n of the throughput; RenderSettings.
     int camera_lobe_splits = 1;
+    /// Lit points a camera path's first lobe connects to; RenderSettings.
+    int camera_lobe_lit_points = 0;
     /// A path's next-event estimation at a lobe takes one light sample per
     /// this many of the lobe's edge pieces (at least one, at most
     /// kMaxLobeLightSamples), each with 1/n of the weight; 0: one sample.
@@ -84,8 +86,9 @@ struct PathStart {
     /// BSDF's by the power heuristic, as at a cell.
     PixelConnections* first_vertex = nullptr;
     /// The pixel sample whose stratified numbers (core/pixel_positions.h)
-    /// draw that direction and its path's relays; not null where
-    /// first_vertex is not.
+    /// draw that direction and its path's relays, and the first lobe's lit
+    /// points; not null where first_vertex is not (null: the lit points
+    /// draw from the path's stream).
     const PixelSample* first_vertex_numbers = nullptr;
     /// Receives what first_vertex's directions carried (part of the
     /// result), for --stats; may be null.
@@ -100,6 +103,11 @@ struct PathStart {
     /// rest of a path from there with 1/n of the throughput (splitting; not
     /// beside a camera's light paths, which count some of those paths).
     int first_lobe_splits = 1;
+    /// A lobe at the first hit also connects to this many points that
+    /// light rays meet on lit surfaces, combined with its continuations by
+    /// MIS (render/integrator.cpp; docs/ALGORITHM.md section 6, "Lit
+    /// surfaces through an edge the camera sees"); 0: none.
+    int first_lobe_lit_points = 0;
 };
 
 /// Radiance arriving at o along -d (d: unit direction of the first ray).

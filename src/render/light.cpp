@@ -32,6 +32,7 @@ class PointLight final : public Light {
         // Uniform on the sphere: density 1 / (4 pi) per unit solid angle.
         return {p_, square_to_uniform_sphere(u), 4.0f * kPi * intensity_};
     }
+    float emission_direction_pdf(const vec3&) const override { return 1.0f / (4.0f * kPi); }
     float power(float) const override { return 4.0f * kPi * luminance(intensity_); }
     bool is_delta() const override { return true; }
     LightAnchor anchor() const override { return {p_, vec3(0.0f), false}; }
@@ -66,6 +67,9 @@ class SpotLight final : public Light {
         const vec3 d = glm::normalize(Frame(axis_).to_world(local));
         const float solid_angle = 2.0f * kPi * (1.0f - cos_outer_);
         return {p_, d, intensity_ * (falloff(cos_t) * solid_angle)};
+    }
+    float emission_direction_pdf(const vec3& d) const override {
+        return glm::dot(d, axis_) > cos_outer_ ? 1.0f / (2.0f * kPi * (1.0f - cos_outer_)) : 0.0f;
     }
     float power(float) const override {
         // Exact: full intensity inside the inner cone, and the squared ramp
@@ -114,6 +118,7 @@ class DirectionalLight final : public Light {
         const vec3 o = center - radius * dir_ + q.x * f.s + q.y * f.t;
         return {o, dir_, e_ * (kPi * radius * radius)};
     }
+    float emission_direction_pdf(const vec3&) const override { return 0.0f; }
     float power(float scene_radius) const override {
         return kPi * scene_radius * scene_radius * luminance(e_);
     }

@@ -56,6 +56,11 @@ class Light {
     /// power 0 means no ray.
     virtual EmissionSample sample_emission(vec2 u_position, vec2 u_direction,
                                            const vec3& scene_center, float scene_radius) const = 0;
+    /// The density per unit solid angle with which sample_emission draws
+    /// the direction d (unit, leaving the light) of a light at a point (a
+    /// point light, a spot); 0 for the others, whose rays also draw an
+    /// origin.
+    virtual float emission_direction_pdf(const vec3& d) const = 0;
     /// Total emitted power estimate (W), used to choose lights.
     virtual float power(float scene_radius) const = 0;
     virtual bool is_delta() const = 0;
@@ -78,6 +83,7 @@ class AreaLight final : public Light {
     LightSample sample(const vec3& ref, vec2 u) const override;
     EmissionSample sample_emission(vec2 u_position, vec2 u_direction, const vec3& scene_center,
                                    float scene_radius) const override;
+    float emission_direction_pdf(const vec3&) const override { return 0.0f; }
     float power(float scene_radius) const override;
     bool is_delta() const override { return false; }
     LightAnchor anchor() const override { return {(v0_ + v1_ + v2_) / 3.0f, vec3(0.0f), false}; }

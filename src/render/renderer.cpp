@@ -80,6 +80,7 @@ void resolve(const detail::SceneData& scene, const RenderSettings& settings, Res
     check_range("threads", r.threads, 1, 4096);
     check_range("light_lobe_splits", settings.light_lobe_splits, 1, 64);
     check_range("camera_lobe_splits", settings.camera_lobe_splits, 1, 64);
+    check_range("camera_lobe_lit_points", settings.camera_lobe_lit_points, 0, 64);
     check_range("connection-order", settings.connection_order, 1, 2);
     // Diffraction runs when some material asks for it and the caller did
     // not turn it off; the parameters are checked even when it does not.
@@ -181,6 +182,7 @@ Image render(const Scene& scene_handle, const RenderSettings& settings, RenderSt
     integrator.light_lobe_splits =
         r.light_paths == LightPaths::Off ? 1 : settings.light_lobe_splits;
     integrator.camera_lobe_splits = settings.camera_lobe_splits;
+    integrator.camera_lobe_lit_points = settings.camera_lobe_lit_points;
     static std::atomic<std::uint64_t> renders{0};
     integrator.render_id = ++renders;
     if (r.diffracting)

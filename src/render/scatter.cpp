@@ -70,6 +70,10 @@ bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lob
         lighting->at_lobe_exit(
             lobe, LobeExit{exit ? std::optional<vec3>(vec3(*exit)) : std::nullopt, attempts}, scale,
             path);
+    // Connections to lit surfaces share the continuations' paths only where
+    // these are the lobe's own samples (not the relays' mixture below).
+    const bool lit_points = lighting && !(path.relays && directions == 1) &&
+                            lighting->at_lobe_lit_points(lobe, attempts, scale, directions, path);
     // A sensor path's first lobe near a pair entry's first edge: the
     // continuation's mixture with the relays to the pairs' second edges,
     // from an exit point aimed at the main relay's second edge (the lobe
@@ -116,6 +120,7 @@ bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lob
         out.prev_p = x;
         out.o = x;  // off every surface: outside the projected obstacle (lobe.h)
         out.d = next.d;
+        out.lit_point_directions = lit_points ? directions : 0;
         ++out.diffractions;
         ++dc.diffracted;
         if (!any)
@@ -134,6 +139,7 @@ bool scatter_at_surface(const Interaction& it, Transport mode, PathState& path, 
     const vec3 wo_local = it.frame.to_local(-path.d);
     if (lighting)
         lighting->at_surface(it, wo_local, path);
+    path.lit_point_directions = 0;
     path.vertex_beta = path.beta;
     const vec2 u(rng.uniform(), rng.uniform());
     const auto bs = bsdf.sample(wo_local, u, rng.uniform());

@@ -62,6 +62,11 @@ struct PathState {
     /// The three numbers that draw from the relays there (the pixel
     /// sample's, core/pixel_positions.h), or null: the path's stream.
     const glm::dvec3* relay_choice = nullptr;
+    /// The directions the lobe this ray left was left in, when that lobe
+    /// also connected to light-traced points of lit surfaces
+    /// (VertexLighting::at_lobe_lit_points): the light sample at the ray's
+    /// next vertex then shares its paths with those connections. 0: none.
+    int lit_point_directions = 0;
 };
 
 /// A lobe's exit point (diffraction::Lobe::sample_exit_point) and the
@@ -83,6 +88,15 @@ class VertexLighting {
                               const PathState& path) = 0;
     /// At a surface: wo_local is -path.d in the shading frame of `it`.
     virtual void at_surface(const Interaction& it, const vec3& wo_local, const PathState& path) = 0;
+    /// At a lobe whose `directions` continuations are drawn from the lobe
+    /// alone, after at_lobe_exit (`exit_attempts`: LobeExit::attempts):
+    /// connections of the lobe to points that light rays meet on lit
+    /// surfaces (render/integrator.cpp). Returns whether it made them; then
+    /// the continuations carry PathState::lit_point_directions.
+    virtual bool at_lobe_lit_points(const diffraction::Lobe&, int /*exit_attempts*/,
+                                    double /*scale*/, int /*directions*/, const PathState&) {
+        return false;
+    }
 
   protected:
     ~VertexLighting() = default;

@@ -57,6 +57,7 @@ class CameraSensor final : public Sensor {
         start.first_vertex_numbers = &sample;
         start.first_vertex_part = &connected;
         start.first_lobe_splits = settings.camera_lobe_splits;
+        start.first_lobe_lit_points = settings.camera_lobe_lit_points;
         const CameraRay ray = camera_.generate(sample.raster);
         const Spectrum l = trace_path(scene, settings, ray.o, ray.d, rng, counters, dc, start);
         add_finite_mean(counters.carried_paths, l - connected);

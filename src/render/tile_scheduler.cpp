@@ -64,6 +64,7 @@ struct TileGrid {
                 const glm::dvec2 shift = pixel_shift(seed, pixel);
                 const glm::dvec3 choice = shift3(seed, pixel, kChoiceShiftStream);
                 const glm::dvec3 relay = shift3(seed, pixel, kRelayShiftStream);
+                const glm::dvec3 lit = shift3(seed, pixel, kLitPointShiftStream);
                 for (int s = s0; s < s1; ++s) {
                     const auto index = static_cast<std::uint64_t>(s);
                     Rng rng = Rng::for_sample(seed, pixel, index);
@@ -71,6 +72,8 @@ struct TileGrid {
                     sample.raster = inside_pixel(x, y, pixel_offset(shift, index));
                     sample.choice = sequence3(choice, kChoiceSteps, index);
                     sample.relay = sequence3(relay, kRelaySteps, index);
+                    sample.lit_shift = lit;
+                    sample.index = index;
                     const Spectrum l = estimate(sample, rng, counters);
                     if (is_finite(l)) {
                         sum += dvec3(l);

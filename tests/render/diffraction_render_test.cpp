@@ -543,18 +543,15 @@ TEST_CASE("radio: MIS and lobe sampling agree per region behind a long wall",
     }
 }
 
-TEST_CASE("diffraction: a camera's first lobe split in n directions keeps its mean",
-          "[stat][render][diffraction]") {
-    // An orthographic camera straight above the front roof edge of a black
-    // diffracting building (test::add_black_building) on a grey ground lit
-    // by a point light in front of it: the image's lower half is the roof
-    // (z in [-5, -1]), which glows only through its lobes, with the light
-    // (the lobe's next-event estimation) and with the lit ground below the
-    // edge (its continuations). Split in 4 directions (RenderSettings::
-    // camera_lobe_splits, each with 1/4 of the throughput) the roof's mean
-    // must be the same as with one. (Without the 1/4 the continuations'
-    // part is 4 times higher.) Max depth 4: Russian roulette runs (from
-    // the third event), comparing a split path with its share.
+namespace {
+
+// An orthographic camera straight above the front roof edge of a black
+// diffracting building (test::add_black_building) on a grey ground lit by a
+// point light in front of it: the image's lower half (rows 8-15) is the roof
+// (z in [-5, -1]), which glows only through its lobes, with the light (the
+// lobe's next-event estimation) and with the lit ground below the edge (its
+// continuations and its lit points); rows 0-7 are the lit ground.
+std::shared_ptr<Scene> roof_edge_view() {
     test::SceneBuilder b;
     test::add_black_building(b);
     b.quad(vec3(-60, 0, -60), vec3(0, 0, 120), vec3(120, 0, 0),
@@ -564,27 +561,49 @@ TEST_CASE("diffraction: a camera's first lobe split in n directions keeps its me
     b.data().defaults.diffraction.wavelength_m = 1.0;
     b.data().defaults.diffraction.sigma_wavelengths = 1.0;
     b.data().defaults.diffraction.far_field_wavelengths = 2.0;  // the roof is 15 m away
-    const auto scene = b.build();
-    const auto settings = [](std::uint64_t seed, int splits) {
-        RenderSettings s;
-        s.width = 16;
-        s.height = 16;
-        s.spp = 256;
-        s.max_depth = 4;
-        s.seed = seed;
-        s.camera_lobe_splits = splits;
-        return s;
-    };
-    // Rows 8-15 (z in [-5, -1]) are the roof: black without diffraction;
-    // rows 0-7 the lit ground.
-    const auto row_mean = [](const Image& image, int y0, int y1) {
-        double sum = 0.0;
-        for (int y = y0; y < y1; ++y)
-            for (int x = 0; x < 16; ++x)
-                sum += static_cast<double>(image.at(x, y, 0));
-        return sum / (16.0 * (y1 - y0));
-    };
-    RenderSettings plain_settings = settings(1, 1);
+    return b.build();
+}
+
+// 16 x 16 at 256 spp; max depth 4, so that Russian roulette runs (from the
+// third event), comparing a split path with its share.
+RenderSettings roof_edge_settings(std::uint64_t seed, int splits, int lit_points) {
+    RenderSettings s;
+    s.width = 16;
+    s.height = 16;
+    s.spp = 256;
+    s.max_depth = 4;
+    s.seed = seed;
+    s.camera_lobe_splits = splits;
+    s.camera_lobe_lit_points = lit_points;
+    return s;
+}
+
+double row_mean(const Image& image, int y0, int y1) {
+    double sum = 0.0;
+    for (int y = y0; y < y1; ++y)
+        for (int x = 0; x < image.width; ++x)
+            sum += static_cast<double>(image.at(x, y, 0));
+    return sum / (image.width * (y1 - y0));
+}
+
+// The roof's mean (rows 8-15) over 8 renders from seeds seed0, seed0 + 1, ...
+RunningStats roof_means(const Scene& scene, int splits, int lit_points, std::uint64_t seed0) {
+    RunningStats roof;
+    for (std::uint64_t k = 0; k < 8; ++k)
+        roof.add(row_mean(render(scene, roof_edge_settings(seed0 + k, splits, lit_points)), 8, 16));
+    return roof;
+}
+
+}  // namespace
+
+TEST_CASE("diffraction: a camera's first lobe split in n directions keeps its mean",
+          "[stat][render][diffraction]") {
+    // Split in 4 directions (RenderSettings::camera_lobe_splits, each with
+    // 1/4 of the throughput) the roof's mean must be the same as with one.
+    // (Without the 1/4 the continuations' part is 4 times higher.) No lit
+    // points: the splitting alone.
+    const auto scene = roof_edge_view();
+    RenderSettings plain_settings = roof_edge_settings(1, 1, 0);
     plain_settings.spp = 4;
     plain_settings.no_diffraction = true;
     const Image plain = render(*scene, plain_settings);
@@ -592,19 +611,13 @@ TEST_CASE("diffraction: a camera's first lobe split in n directions keeps its me
     REQUIRE(row_mean(plain, 0, 8) > 0.0);
     // The same image for any thread count (the splits are traced in order,
     // from the sample's own random numbers).
-    RenderSettings one_thread = settings(7, 4), three_threads = settings(7, 4);
+    RenderSettings one_thread = roof_edge_settings(7, 4, 0), three_threads = one_thread;
     one_thread.spp = three_threads.spp = 16;
     one_thread.threads = 1;
     three_threads.threads = 3;
     const Image a = render(*scene, one_thread), c = render(*scene, three_threads);
     CHECK(a.pixels == c.pixels);
-    const auto runs = [&](int splits, std::uint64_t seed0) {
-        RunningStats roof;
-        for (std::uint64_t k = 0; k < 8; ++k)
-            roof.add(row_mean(render(*scene, settings(seed0 + k, splits)), 8, 16));
-        return roof;
-    };
-    const RunningStats one = runs(1, 1), four = runs(4, 101);
+    const RunningStats one = roof_means(*scene, 1, 0, 1), four = roof_means(*scene, 4, 0, 101);
     const TTestResult t = welch_t_test(four, one);
     INFO("roof: one direction " << one.mean() << " +- " << one.std_error() << ", four "
                                 << four.mean() << " +- " << four.std_error()
@@ -613,4 +626,41 @@ TEST_CASE("diffraction: a camera's first lobe split in n directions keeps its me
     CHECK(t.p_value > 0.01);
     // Power: a 25 % bias is four standard errors of the difference.
     CHECK(std::hypot(one.std_error(), four.std_error()) < 0.06 * one.mean());
+}
+
+TEST_CASE("diffraction: a camera's first lobe connected to lit points keeps its mean",
+          "[stat][render][diffraction]") {
+    // The roof's lobes also connect to points where the light's rays meet
+    // the ground (RenderSettings::camera_lobe_lit_points), shared by the
+    // power heuristic with the continuations' light samples there: the
+    // roof's mean must be the same with 0, 1 and 4 of them, with 1 and 4
+    // directions (the MIS counts). Counting the shared paths twice (the
+    // continuations' light samples unweighted) is 15-17 % high (p < 1e-7).
+    // Measured once: the lit points take the roof's standard error from
+    // 4.7e-5 to 0.9e-5-1.0e-5 at equal samples.
+    const auto scene = roof_edge_view();
+    // The same image for any thread count.
+    RenderSettings one_thread = roof_edge_settings(7, 4, 1), three_threads = one_thread;
+    one_thread.spp = three_threads.spp = 16;
+    one_thread.threads = 1;
+    three_threads.threads = 3;
+    CHECK(render(*scene, one_thread).pixels == render(*scene, three_threads).pixels);
+    const RunningStats none = roof_means(*scene, 4, 0, 1);
+    const double threshold = sidak_threshold(0.01, 3);
+    struct Case {
+        int splits, lit_points;
+        std::uint64_t seed0;
+    };
+    for (const Case& c : {Case{4, 1, 101}, Case{4, 4, 201}, Case{1, 1, 301}}) {
+        const RunningStats lit = roof_means(*scene, c.splits, c.lit_points, c.seed0);
+        const TTestResult t = welch_t_test(lit, none);
+        INFO("roof: no lit points " << none.mean() << " +- " << none.std_error() << "; "
+                                    << c.lit_points << " with " << c.splits << " directions "
+                                    << lit.mean() << " +- " << lit.std_error()
+                                    << " (p = " << t.p_value << ")");
+        CHECK(none.mean() > 0.0);
+        CHECK(t.p_value > threshold);
+        // Power: a 25 % bias is four standard errors of the difference.
+        CHECK(std::hypot(none.std_error(), lit.std_error()) < 0.06 * none.mean());
+    }
 }
