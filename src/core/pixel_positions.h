@@ -21,7 +21,10 @@
 // R6, a third shift). A camera's first lobe's lit points (light rays
 // drawn to lit surfaces, render/integrator.cpp) take theirs from one more
 // shift of R3, the k-th of a sample's m at index * m + k, so that the
-// pixel's N m points spread over the lights' directions as one sequence.
+// pixel's N m points spread over the lights' directions as one sequence
+// (the connection's steps: a sample uses one or the other, as its first
+// vertex is a surface or a lobe, so with m = 1 a fixed shift between the
+// two sequences correlates nothing within a sample).
 //
 // Frame: the offset is in raster units, [0, 1)^2 from the pixel's corner.
 #pragma once

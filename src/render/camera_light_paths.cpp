@@ -51,12 +51,10 @@ class CameraConnections final : public LightRayObserver, public VertexLighting {
         CameraConnection c;
         if (!camera_.connect(x, c))
             return;
-        const glm::dvec3 w(c.w);
-        const double cos_o = glm::dot(w, lobe.aperture().d);
-        if (!(cos_o > 0.0))
+        const double g = lobe_toward(lobe, glm::dvec3(c.w), scale, false).g;
+        if (!(g > 0.0))
             return;
-        const double g = lobe.eval(lobe.to_xi(w)) * cos_o * scale * static_cast<double>(factor);
-        add(path.beta * static_cast<float>(g), x, c);
+        add(path.beta * static_cast<float>(g * static_cast<double>(factor)), x, c);
     }
 
     void at_surface(const Interaction& it, const vec3& wo_local, const PathState& path) override {

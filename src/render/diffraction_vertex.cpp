@@ -145,6 +145,15 @@ TargetedExit targeted_exit(const diffraction::Lobe& lobe, int exit_attempts, con
     return {vec3(exit->point), static_cast<float>(exit->weight * exit_attempts)};
 }
 
+LobeValue lobe_toward(const diffraction::Lobe& lobe, const glm::dvec3& w, double scale,
+                      bool with_pdf) {
+    const double cos_o = glm::dot(w, lobe.aperture().d);
+    if (!(cos_o > 0.0))
+        return {};
+    const glm::dvec2 xi = lobe.to_xi(w);
+    return {lobe.eval(xi) * cos_o * scale, with_pdf ? lobe.pdf(xi) * cos_o : 0.0};
+}
+
 bool sample_lobe_direction(const diffraction::Lobe& lobe, double scale, Rng& rng,
                            LobeContinuation& out) {
     const double u_select = static_cast<double>(rng.uniform());

@@ -96,6 +96,16 @@ struct TargetedExit {
 TargetedExit targeted_exit(const diffraction::Lobe& lobe, int exit_attempts, const vec3& target,
                            Rng& rng);
 
+/// The lobe towards the unit direction w (world): its value per unit solid
+/// angle, g_xi cos(theta_o) times `scale`, and (with `with_pdf`; the costly
+/// part) its own density per unit solid angle, pdf_xi cos(theta_o)
+/// (lobe.h). Both 0 where w leaves behind the aperture (cos(theta_o) <= 0).
+struct LobeValue {
+    double g = 0, pdf = 0;
+};
+LobeValue lobe_toward(const diffraction::Lobe& lobe, const glm::dvec3& w, double scale,
+                      bool with_pdf = true);
+
 /// A lobe sample from `exit` (a point from lobe.sample_exit_point): the new
 /// direction, the factor for the throughput (weight / P, `scale` = 1 / P)
 /// and the sample's density per unit solid angle (for MIS); false if the

@@ -33,31 +33,44 @@ int lobe_light_samples(const diffraction::Lobe& lobe, int per) {
     return std::clamp((pieces + per - 1) / per, 1, kMaxLobeLightSamples);
 }
 
-// The two densities per unit area with which a surface point y (normal ng;
-// world, m) on a lit point's path is reached: by a ray of `light` (chosen
-// with probability pmf) and by the lobe's continuation from its exit point
-// e, drawn with density lobe_pdf per unit solid angle there. A light not at
-// a point shoots no such ray (0).
+// The two densities per unit area at a surface point y (normal ng; world,
+// m) of the paths a lobe's lit points share with its continuations, without
+// the choice of the light (both choose it as light sampling does): the lit
+// point's, a ray of `light` meeting y; the continuation's, drawn from the
+// lobe's exit point e with density lobe_pdf per unit solid angle there. A
+// light not at a point shoots no such ray (0).
 struct LitPointDensities {
-    float light_ray = 0, lobe = 0;
+    double light_ray = 0, lobe = 0;
 };
-LitPointDensities lit_point_densities(const Light& light, float pmf, const vec3& y, const vec3& ng,
-                                      const vec3& e, float lobe_pdf) {
+LitPointDensities lit_point_densities(const Light& light, const vec3& y, const vec3& ng,
+                                      const vec3& e, double lobe_pdf) {
     LitPointDensities p;
+    const glm::dvec3 n(ng), to_e(e - y);
+    const double d = glm::length(to_e);
+    if (d > 0.0)
+        p.lobe = lobe_pdf * std::abs(glm::dot(n, to_e)) / (d * d * d);
     const LightAnchor anchor = light.anchor();
-    const vec3 to_e = e - y;
-    const float d2 = glm::dot(to_e, to_e);
-    if (d2 > 0.0f)
-        p.lobe = lobe_pdf * std::abs(glm::dot(ng, to_e)) / (d2 * std::sqrt(d2));
     if (!light.is_delta() || anchor.at_infinity)
         return p;
-    const vec3 from_light = y - anchor.position;
-    const float r2 = glm::dot(from_light, from_light);
-    if (!(r2 > 0.0f))
+    const glm::dvec3 from_light(y - anchor.position);
+    const double r = glm::length(from_light);
+    if (!(r > 0.0))
         return p;
-    const vec3 d = from_light / std::sqrt(r2);
-    p.light_ray = pmf * light.emission_direction_pdf(d) * std::abs(glm::dot(ng, d)) / r2;
+    const glm::dvec3 w = from_light / r;
+    p.light_ray = static_cast<double>(light.emission_direction_pdf(vec3(w))) *
+                  std::abs(glm::dot(n, w)) / (r * r);
     return p;
+}
+
+// The power heuristic's weight of `count` draws of density `pdf` against
+// `other_count` of `other_pdf` (one measure), in double: the densities per
+// unit area span many decades, and the two sides' weights must sum to 1.
+double lit_point_weight(int count, double pdf, int other_count, double other_pdf) {
+    const double mine = count * pdf;
+    if (!(mine > 0.0))
+        return 0.0;
+    const double t = other_count * other_pdf / mine;
+    return 1.0 / (1.0 + t * t);
 }
 
 // Next-event estimation of a camera or sensor path at each vertex type.
@@ -71,7 +84,7 @@ class PathLighting final : public VertexLighting {
           rng_(rng),
           counters_(counters),
           radiance_(radiance),
-          lit_points_(lit_points),
+          lit_points_(numbers ? lit_points : 0),
           numbers_(numbers) {}
 
     // g per unit solid angle is g_xi cos(theta_o); the lobe's own density
@@ -80,7 +93,6 @@ class PathLighting final : public VertexLighting {
                       const PathState& path) override {
         if (!enabled())
             return;
-        const glm::dvec3 axis = lobe.aperture().d;
         // A light at a point gets an exit point aimed at it (the lobe's
         // pattern along an edge is narrower than the spread of its exit
         // points: docs/ALGORITHM.md section 5); the others the path's own.
@@ -97,14 +109,8 @@ class PathLighting final : public VertexLighting {
             return LightingPoint{t.point, t.factor};
         };
         const auto respond = [&](const vec3&, const vec3& wi) {
-            const glm::dvec3 w(wi);
-            const double cos_o = glm::dot(w, axis);
-            if (!(cos_o > 0.0))
-                return VertexResponse{};
-            const glm::dvec2 xi = lobe.to_xi(w);
-            const double pdf = delta ? 0.0 : lobe.pdf(xi) * cos_o;
-            return VertexResponse{Spectrum(static_cast<float>(lobe.eval(xi) * cos_o * scale)),
-                                  static_cast<float>(pdf)};
+            const LobeValue v = lobe_toward(lobe, glm::dvec3(wi), scale, !delta);
+            return VertexResponse{Spectrum(static_cast<float>(v.g)), static_cast<float>(v.pdf)};
         };
         // n light samples, each with 1/n of the weight: with the lobe's
         // continuation, whose power-heuristic weight sums to 1 with one
@@ -125,15 +131,14 @@ class PathLighting final : public VertexLighting {
         // After a lobe that also connected to lit points, a light at a point
         // seen from a surface those connections reach is shared with them.
         const bool shared = path.lit_point_directions > 0 && !it.material->diffraction;
-        const auto place = [&](const Light& light, float pmf) {
+        const auto place = [&](const Light& light, float) {
             if (!shared)
                 return LightingPoint{it.sp.p, 1.0f};
-            const LitPointDensities p =
-                lit_point_densities(light, pmf, it.sp.p, it.ng, path.prev_p, path.prev_pdf);
-            if (!(p.light_ray > 0.0f))
-                return LightingPoint{it.sp.p, 1.0f};  // no light ray reaches y
-            return LightingPoint{it.sp.p, power_heuristic(path.lit_point_directions * p.lobe,
-                                                          lit_points_ * p.light_ray)};
+            const LitPointDensities p = lit_point_densities(light, it.sp.p, it.ng, path.prev_p,
+                                                            static_cast<double>(path.prev_pdf));
+            return LightingPoint{
+                it.sp.p, static_cast<float>(lit_point_weight(path.lit_point_directions, p.lobe,
+                                                             lit_points_, p.light_ray))};
         };
         const auto origin = [&](const vec3&, const vec3& wi) {
             return offset_ray_origin(it.sp, it.ng, wi);
@@ -161,9 +166,8 @@ class PathLighting final : public VertexLighting {
             return false;
         Spectrum sum(0.0f);
         for (int k = 0; k < lit_points_; ++k) {
-            // (Stratified over the pixel where the path has its numbers.)
-            const vec3 u = numbers_ ? vec3(lit_point_numbers(*numbers_, k, lit_points_))
-                                    : vec3(rng_.uniform(), rng_.uniform(), rng_.uniform());
+            // (Stratified over the pixel.)
+            const vec3 u(lit_point_numbers(*numbers_, k, lit_points_));
             sum += lit_point(lobe, exit_attempts, scale, directions,
                              glm::min(u, vec3(0x1.fffffep-1f)));
         }
@@ -205,18 +209,13 @@ class PathLighting final : public VertexLighting {
         const TargetedExit exit = targeted_exit(lobe, exit_attempts, y.sp.p, rng_);
         if (!(exit.factor > 0.0f))
             return Spectrum(0.0f);
-        const vec3 to_y = y.sp.p - exit.point;
-        const float d2 = glm::dot(to_y, to_y);
-        if (!(d2 > 0.0f))
+        const glm::dvec3 to_y(y.sp.p - exit.point);
+        const double d = glm::length(to_y);
+        if (!(d > 0.0))
             return Spectrum(0.0f);
-        const vec3 w = to_y / std::sqrt(d2);
-        const glm::dvec3 wd(w);
-        const double cos_o = glm::dot(wd, lobe.aperture().d);
-        if (!(cos_o > 0.0))
-            return Spectrum(0.0f);
-        const glm::dvec2 xi = lobe.to_xi(wd);
-        const double g = lobe.eval(xi) * cos_o * scale;
-        if (!(g > 0.0))
+        const vec3 w(to_y / d);
+        const LobeValue v = lobe_toward(lobe, glm::dvec3(w), scale);
+        if (!(v.g > 0.0))
             return Spectrum(0.0f);
         const Spectrum f = bsdf.eval(y.frame.to_local(-w), y.frame.to_local(-ray.d));
         if (is_black(f))
@@ -226,17 +225,21 @@ class PathLighting final : public VertexLighting {
         ++counters_.shadow;
         if (scene_.bvh.occluded(exit.point, target - exit.point, 1.0f))
             return Spectrum(0.0f);
-        const LitPointDensities p = lit_point_densities(light, pmf, y.sp.p, y.ng, exit.point,
-                                                        static_cast<float>(lobe.pdf(xi) * cos_o));
-        if (!(p.light_ray > 0.0f))
+        const LitPointDensities p = lit_point_densities(light, y.sp.p, y.ng, exit.point, v.pdf);
+        if (!(p.light_ray > 0.0))
             return Spectrum(0.0f);
-        // The light's intensity towards y over r^2 (its power per ray times
-        // the direction's density), the lobe's value per unit area at y.
-        const float r2 = hit.t * hit.t;
-        const Spectrum li = ray.power * (light.emission_direction_pdf(ray.d) / r2);
-        const float g_area = static_cast<float>(g) * std::abs(glm::dot(y.ng, w)) / d2;
-        const float weight = power_heuristic(lit_points_ * p.light_ray, directions * p.lobe);
-        return f * li * (exit.factor * g_area * weight / p.light_ray);
+        // The light's intensity towards y (its power per ray times the
+        // direction's density) over r^2; the lobe's value per unit area at
+        // y; y's density per unit area, pmf p.light_ray.
+        const double r = static_cast<double>(hit.t);
+        const Spectrum li =
+            ray.power *
+            static_cast<float>(static_cast<double>(light.emission_direction_pdf(ray.d)) / (r * r));
+        const double g_area = v.g * std::abs(glm::dot(glm::dvec3(y.ng), glm::dvec3(w))) / (d * d);
+        const double weight = lit_point_weight(lit_points_, p.light_ray, directions, p.lobe);
+        return f * li *
+               static_cast<float>(static_cast<double>(exit.factor) * g_area * weight /
+                                  (static_cast<double>(pmf) * p.light_ray));
     }
 
     bool on_ = true;
@@ -247,7 +250,7 @@ class PathLighting final : public VertexLighting {
     RayCounters& counters_;
     Spectrum& radiance_;
     int lit_points_;              // per lobe that takes them (PathStart::first_lobe_lit_points)
-    const PixelSample* numbers_;  // their numbers' source, or null: the path's stream
+    const PixelSample* numbers_;  // their numbers' source (none without it)
     bool lit_points_here_ = false;
 };
 

@@ -87,8 +87,7 @@ struct PathStart {
     PixelConnections* first_vertex = nullptr;
     /// The pixel sample whose stratified numbers (core/pixel_positions.h)
     /// draw that direction and its path's relays, and the first lobe's lit
-    /// points; not null where first_vertex is not (null: the lit points
-    /// draw from the path's stream).
+    /// points; not null where first_vertex is not (null: no lit points).
     const PixelSample* first_vertex_numbers = nullptr;
     /// Receives what first_vertex's directions carried (part of the
     /// result), for --stats; may be null.

@@ -550,14 +550,18 @@ namespace {
 // point light in front of it: the image's lower half (rows 8-15) is the roof
 // (z in [-5, -1]), which glows only through its lobes, with the light (the
 // lobe's next-event estimation) and with the lit ground below the edge (its
-// continuations and its lit points); rows 0-7 are the lit ground.
-std::shared_ptr<Scene> roof_edge_view() {
+// continuations and its lit points); rows 0-7 are the lit ground. With
+// `spot`, a spot light beside it lights the ground below the edge too.
+std::shared_ptr<Scene> roof_edge_view(bool spot = false) {
     test::SceneBuilder b;
     test::add_black_building(b);
     b.quad(vec3(-60, 0, -60), vec3(0, 0, 120), vec3(120, 0, 0),
            b.material(make_lambert(Spectrum(0.5f))));
     b.orthographic_camera(vec3(0, 30, -5), vec3(0, -1, 0), vec3(0, 0, -1), 4.0f);
     b.point_light(vec3(0, 5, -40), Spectrum(1000.0f));
+    if (spot)
+        b.data().lights.push_back(make_spot_light(
+            vec3(12, 8, -30), glm::normalize(vec3(-12, -8, 22)), Spectrum(3000.0f), 0.2f, 0.4f));
     b.data().defaults.diffraction.wavelength_m = 1.0;
     b.data().defaults.diffraction.sigma_wavelengths = 1.0;
     b.data().defaults.diffraction.far_field_wavelengths = 2.0;  // the roof is 15 m away
@@ -633,11 +637,13 @@ TEST_CASE("diffraction: a camera's first lobe connected to lit points keeps its 
     // The roof's lobes also connect to points where the light's rays meet
     // the ground (RenderSettings::camera_lobe_lit_points), shared by the
     // power heuristic with the continuations' light samples there: the
-    // roof's mean must be the same with 0, 1 and 4 of them, with 1 and 4
-    // directions (the MIS counts). Counting the shared paths twice (the
-    // continuations' light samples unweighted) is 15-17 % high (p < 1e-7).
-    // Measured once: the lit points take the roof's standard error from
-    // 4.7e-5 to 0.9e-5-1.0e-5 at equal samples.
+    // roof's mean must be the same without them as with 1 and 4 of them and
+    // 4 directions, and 1 and 4 of them and 1 direction (the MIS counts),
+    // and with a spot light beside the point light (two lights to choose
+    // from, a cone). Counting the shared paths twice (the continuations'
+    // light samples unweighted) is 15-17 % high (p < 1e-7). Measured once:
+    // the lit points take the roof's standard error from 4.7e-5 to
+    // 0.9e-5-1.0e-5 at equal samples.
     const auto scene = roof_edge_view();
     // The same image for any thread count.
     RenderSettings one_thread = roof_edge_settings(7, 4, 1), three_threads = one_thread;
@@ -645,22 +651,28 @@ TEST_CASE("diffraction: a camera's first lobe connected to lit points keeps its 
     one_thread.threads = 1;
     three_threads.threads = 3;
     CHECK(render(*scene, one_thread).pixels == render(*scene, three_threads).pixels);
+    const auto with_spot = roof_edge_view(true);
     const RunningStats none = roof_means(*scene, 4, 0, 1);
-    const double threshold = sidak_threshold(0.01, 3);
+    const RunningStats spot_none = roof_means(*with_spot, 4, 0, 401);
+    const double threshold = sidak_threshold(0.01, 5);
     struct Case {
+        bool spot;
         int splits, lit_points;
         std::uint64_t seed0;
     };
-    for (const Case& c : {Case{4, 1, 101}, Case{4, 4, 201}, Case{1, 1, 301}}) {
-        const RunningStats lit = roof_means(*scene, c.splits, c.lit_points, c.seed0);
-        const TTestResult t = welch_t_test(lit, none);
-        INFO("roof: no lit points " << none.mean() << " +- " << none.std_error() << "; "
-                                    << c.lit_points << " with " << c.splits << " directions "
-                                    << lit.mean() << " +- " << lit.std_error()
-                                    << " (p = " << t.p_value << ")");
-        CHECK(none.mean() > 0.0);
+    for (const Case& c : {Case{false, 4, 1, 101}, Case{false, 4, 4, 201}, Case{false, 1, 1, 301},
+                          Case{false, 1, 4, 501}, Case{true, 4, 4, 601}}) {
+        const RunningStats& base = c.spot ? spot_none : none;
+        const RunningStats lit =
+            roof_means(c.spot ? *with_spot : *scene, c.splits, c.lit_points, c.seed0);
+        const TTestResult t = welch_t_test(lit, base);
+        INFO((c.spot ? "with the spot, " : "")
+             << "roof: no lit points " << base.mean() << " +- " << base.std_error() << "; "
+             << c.lit_points << " with " << c.splits << " directions " << lit.mean() << " +- "
+             << lit.std_error() << " (p = " << t.p_value << ")");
+        CHECK(base.mean() > 0.0);
         CHECK(t.p_value > threshold);
-        // Power: a 25 % bias is four standard errors of the difference.
-        CHECK(std::hypot(none.std_error(), lit.std_error()) < 0.06 * none.mean());
+        // Power: a 10 % bias is four standard errors of the difference.
+        CHECK(std::hypot(base.std_error(), lit.std_error()) < 0.025 * base.mean());
     }
 }
