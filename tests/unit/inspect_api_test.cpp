@@ -112,3 +112,30 @@ TEST_CASE("inspect api: the diffracting building of README.md", "[inspect][cli]"
     CHECK(j["diffraction"]["sensors"][1]["visible"] == false);
     check_cli_agrees(r, path, temp_dir("inspect_api_building"));
 }
+
+TEST_CASE("inspect api: the procedural city has what a city benchmark needs",
+          "[inspect][cli]") {
+    // scenes/city.gltf, written by tools/make_city.py --seed 1 (scenes/README.md).
+    const std::string path = source_path("scenes/city.gltf");
+    const SceneReport r = inspect_scene(*load_scene(path), path);
+    CHECK(r.summary.triangles >= 150000);
+    CHECK(r.summary.degenerate_skipped == 0);
+    CHECK(r.summary.point_lights == 1);
+    REQUIRE(r.cameras.size() == 1);
+    CHECK(r.cameras[0].width == 250);
+    CHECK(r.cameras[0].height == 167);
+    REQUIRE(r.planes.size() == 1);
+    CHECK(r.planes[0].name == "map");
+    // The defects of real exports, on purpose: open meshes (awnings, a
+    // billboard) and non-manifold edges (touching solids, joined houses).
+    CHECK(r.edges.boundary > 0);
+    CHECK(r.edges.non_manifold > 0);
+    // Everything diffracts but the ground.
+    const DiffractionReport& d = r.diffraction;
+    REQUIRE(d.enabled);
+    CHECK(d.materials == std::vector<std::string>{"concrete"});
+    CHECK(d.wavelength_m == 0.1);
+    CHECK(r.summary.diffracting_meshes + 1 == r.summary.meshes);
+    CHECK(r.summary.diffracting_triangles + 2 == r.summary.triangles);
+    CHECK(r.warnings.empty());
+}
