@@ -1,19 +1,19 @@
 #include "render/diffraction_vertex.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
+#include "core/thread_cpu_clock.h"
 #include "fsdiff/error.h"
 
 namespace fsdiff {
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+double cpu_seconds_since(double t0) {
+    return thread_cpu_seconds() - t0;
 }
 
 void require(bool ok, const char* name, const std::string& expected, double value) {
@@ -77,15 +77,15 @@ bool build_lobe(const FootprintQuery& query, const DiffractionConfig& config, co
     // One gather buffer per thread: its vectors keep their capacity.
     thread_local FootprintGather gather;
     const double radius = config.footprint_radius();
-    auto t0 = std::chrono::steady_clock::now();
+    double t0 = thread_cpu_seconds();
     ++counters.queries;
     const bool found = query.gather(p, d, radius, kFootprintDepthRadii * radius, gather);
-    counters.query_seconds += seconds_since(t0);
+    counters.query_seconds += cpu_seconds_since(t0);
     if (!found) {
         ++counters.skips;
         return false;
     }
-    t0 = std::chrono::steady_clock::now();
+    t0 = thread_cpu_seconds();
     diffraction::Beam beam;
     beam.p = p;
     beam.d = d;
@@ -93,7 +93,7 @@ bool build_lobe(const FootprintQuery& query, const DiffractionConfig& config, co
     beam.sigma_m = config.sigma_m;
     diffraction::Lobe built(diffraction::build_aperture(gather.triangles, beam, config.aperture),
                             config.lobe);
-    counters.build_seconds += seconds_since(t0);
+    counters.build_seconds += cpu_seconds_since(t0);
     // A lobe of creases alone (the footprint holds no outline of the
     // projected obstacle) has nowhere outside the obstacle to start from.
     if (built.empty() || !built.has_exit() || !(built.diffracted_ratio() > 0.0))

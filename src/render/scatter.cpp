@@ -1,7 +1,8 @@
 #include "render/scatter.h"
 
 #include <algorithm>
-#include <chrono>
+
+#include "core/thread_cpu_clock.h"
 
 #include "render/diffraction_vertex.h"
 #include "render/edge_connection.h"
@@ -62,7 +63,7 @@ bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lob
                           double scale, int directions, PathState& path, Rng& rng,
                           DiffractionCounters& dc, VertexLighting* lighting,
                           std::vector<PathState>* splits) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = thread_cpu_seconds();
     int attempts = 1;
     const auto exit =
         lobe.sample_exit_point(rng.uniform(), {rng.uniform(), rng.uniform()}, &attempts);
@@ -129,7 +130,7 @@ bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lob
             splits->push_back(out);
         any = true;
     }
-    dc.eval_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    dc.eval_seconds += thread_cpu_seconds() - t0;
     return any;
 }
 

@@ -113,8 +113,7 @@ TEST_CASE("inspect api: the diffracting building of README.md", "[inspect][cli]"
     check_cli_agrees(r, path, temp_dir("inspect_api_building"));
 }
 
-TEST_CASE("inspect api: the procedural city has what a city benchmark needs",
-          "[inspect][cli]") {
+TEST_CASE("inspect api: the procedural city has what a city benchmark needs", "[inspect][cli]") {
     // scenes/city.gltf, written by tools/make_city.py --seed 1 (scenes/README.md).
     const std::string path = source_path("scenes/city.gltf");
     const SceneReport r = inspect_scene(*load_scene(path), path);
