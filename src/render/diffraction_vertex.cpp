@@ -112,27 +112,25 @@ double lobe_choice_probability(double diffracted_ratio, double reflectance_hint)
     return sum > 0.0 ? d / sum : 0.0;
 }
 
-double choose_lobe(const FootprintQuery& query, const DiffractionConfig& config,
-                   const detail::Material& material, const vec3& p, const vec3& ng, const vec3& o,
-                   const vec3& d, int diffractions, bool surface_only, diffraction::Lobe& lobe,
-                   Spectrum& beta, Rng& rng, DiffractionCounters& counters) {
+LobeChoice choose_lobe(const FootprintQuery& query, const DiffractionConfig& config,
+                       const detail::Material& material, const vec3& p, const vec3& ng,
+                       const vec3& o, const vec3& d, int diffractions, bool surface_only,
+                       diffraction::Lobe& lobe, Rng& rng, DiffractionCounters& counters) {
+    LobeChoice c;
     if (!material.diffraction || diffractions >= config.max_diffractions ||
         !(glm::dot(ng, d) < 0.0f) ||
         !(static_cast<double>(glm::length(p - o)) > config.far_field_m))
-        return 0.0;
+        return c;
     if (!build_lobe(query, config, glm::dvec3(p), glm::dvec3(d), lobe, counters))
-        return 0.0;
-    const double dr = std::clamp(lobe.diffracted_ratio(), 0.0, 1.0);
-    if (surface_only) {
-        beta *= static_cast<float>(1.0 - dr);
-        return 0.0;
-    }
-    const double p_lobe =
-        lobe_choice_probability(dr, static_cast<double>(material.reflectance_hint));
-    if (static_cast<double>(rng.uniform()) < p_lobe)
-        return p_lobe;
-    beta *= static_cast<float>((1.0 - dr) / (1.0 - p_lobe));
-    return 0.0;
+        return c;
+    c.exists = true;
+    c.diffracted_ratio = std::clamp(lobe.diffracted_ratio(), 0.0, 1.0);
+    if (surface_only)
+        return c;
+    c.probability =
+        lobe_choice_probability(c.diffracted_ratio, static_cast<double>(material.reflectance_hint));
+    c.taken = static_cast<double>(rng.uniform()) < c.probability;
+    return c;
 }
 
 TargetedExit targeted_exit(const diffraction::Lobe& lobe, int exit_attempts, const vec3& target,

@@ -20,7 +20,9 @@
 //   P = D / (D + (1 - D) rho_hint)
 // (rho_hint the material's largest reflectance), the shader with 1 - P,
 // and each branch divides by its probability. The choice is made before
-// either branch's next-event estimation, which is that branch's own.
+// the next-event estimation, which in a path from a sensor estimates both
+// parts' light whichever branch continues (render/scatter.cpp; light rays
+// and a camera's light paths: the branch's own).
 //
 // Units: lengths m, wavelengths m, times s.
 #pragma once
@@ -71,17 +73,27 @@ bool build_lobe(const FootprintQuery& query, const DiffractionConfig& config, co
 double lobe_choice_probability(double diffracted_ratio, double reflectance_hint);
 
 /// The whole decision at a hit of a ray from `o` along `d` at `p` (front
-/// normal `ng`) on `material`, after `diffractions` earlier diffractions.
-/// Returns the probability P with which the lobe was taken (then `lobe`
-/// holds it), or 0 when the shader continues; in that case, if a lobe
-/// existed, `beta` has been scaled by (1 - D) / (1 - P). Uses one random
-/// number, and only when a lobe exists. `surface_only` (P = 0: the lobe's
-/// paths are another strategy's, render/camera_light_paths.h) scales beta
-/// by 1 - D and uses no random number.
-double choose_lobe(const FootprintQuery& query, const DiffractionConfig& config,
-                   const detail::Material& material, const vec3& p, const vec3& ng, const vec3& o,
-                   const vec3& d, int diffractions, bool surface_only, diffraction::Lobe& lobe,
-                   Spectrum& beta, Rng& rng, DiffractionCounters& counters);
+/// normal `ng`) on `material`, after `diffractions` earlier diffractions:
+/// whether a lobe exists (then `lobe` holds it), its D, the probability P
+/// of continuing through it (0 with `surface_only`: the lobe's paths are
+/// another strategy's, render/camera_light_paths.h) and whether it was
+/// taken. The shader's continuation then carries (1 - D) / (1 - P) of the
+/// throughput. Uses one random number, and only when a lobe exists and
+/// `surface_only` is false.
+struct LobeChoice {
+    bool exists = false;
+    double diffracted_ratio = 0;  ///< D, clamped to [0, 1]
+    double probability = 0;       ///< P
+    bool taken = false;
+    /// The factor on the shader's continuation's throughput.
+    float surface_factor() const {
+        return static_cast<float>((1.0 - diffracted_ratio) / (1.0 - probability));
+    }
+};
+LobeChoice choose_lobe(const FootprintQuery& query, const DiffractionConfig& config,
+                       const detail::Material& material, const vec3& p, const vec3& ng,
+                       const vec3& o, const vec3& d, int diffractions, bool surface_only,
+                       diffraction::Lobe& lobe, Rng& rng, DiffractionCounters& counters);
 
 /// Where a connection of a lobe to the point `target` (a point light, a
 /// pinhole camera; world, m) leaves from, and the factor on its value:

@@ -54,23 +54,29 @@ bool sample_lobe_or_relay(const diffraction::Lobe& lobe, double scale, const Edg
     return true;
 }
 
-// Through the lobe taken with probability 1 / scale: an exit point, the
-// vertex's next-event estimation there, then `directions` lobe directions
-// (the first into `path`, the others appended to `splits`), each with
-// 1 / directions of the throughput.
+// The lobe's exit point (three random numbers).
+LobeExit draw_exit(const diffraction::Lobe& lobe, Rng& rng) {
+    LobeExit out;
+    const auto exit =
+        lobe.sample_exit_point(rng.uniform(), {rng.uniform(), rng.uniform()}, &out.attempts);
+    if (exit)
+        out.point = vec3(*exit);
+    return out;
+}
 
+// Through the lobe taken with probability 1 / scale from its exit point
+// `exit`: the vertex's next-event estimation there (unless `lighted`: the
+// caller has made it), then `directions` lobe directions (the first into
+// `path`, the others appended to `splits`), each with 1 / directions of the
+// throughput.
 bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lobe& lobe,
-                          double scale, int directions, PathState& path, Rng& rng,
-                          DiffractionCounters& dc, VertexLighting* lighting,
+                          const LobeExit& exit, double scale, int directions, PathState& path,
+                          Rng& rng, DiffractionCounters& dc, VertexLighting* lighting, bool lighted,
                           std::vector<PathState>* splits) {
     const double t0 = thread_cpu_seconds();
-    int attempts = 1;
-    const auto exit =
-        lobe.sample_exit_point(rng.uniform(), {rng.uniform(), rng.uniform()}, &attempts);
-    if (lighting)
-        lighting->at_lobe_exit(
-            lobe, LobeExit{exit ? std::optional<vec3>(vec3(*exit)) : std::nullopt, attempts}, scale,
-            path);
+    const int attempts = exit.attempts;
+    if (lighting && !lighted)
+        lighting->at_lobe_exit(lobe, exit, scale, path);
     // Connections to lit surfaces share the continuations' paths only where
     // these are the lobe's own samples (not the relays' mixture below).
     const bool lit_points = lighting && !(path.relays && directions == 1) &&
@@ -90,7 +96,7 @@ bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lob
         if (!relay.empty())
             relays = &relay;
     }
-    vec3 x = exit ? vec3(*exit) : vec3(0.0f);
+    vec3 x = exit.point.value_or(vec3(0.0f));
     if (relays) {
         const TargetedExit aimed = targeted_exit(lobe, attempts, relays->relay_target(), rng);
         if (!(aimed.factor > 0.0f))
@@ -103,7 +109,7 @@ bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lob
             ++dc.relayed;
         else
             relays = nullptr;
-    } else if (!exit) {
+    } else if (!exit.point) {
         ++dc.no_exit;
         return false;
     }
@@ -160,17 +166,38 @@ bool scatter_at_surface(const Interaction& it, Transport mode, PathState& path, 
 bool scatter(const detail::SceneData& scene, const IntegratorSettings& settings, Transport mode,
              const Interaction& it, PathState& path, Rng& rng, DiffractionCounters* dc,
              VertexLighting* lighting, std::vector<PathState>* splits, int split_directions) {
-    if (scene.footprint && settings.diffraction) {
-        diffraction::Lobe lobe;
-        const double p_lobe = choose_lobe(*scene.footprint, *settings.diffraction, *it.material,
-                                          it.sp.p, it.ng, path.o, path.d, path.diffractions,
-                                          path.surface_only, lobe, path.beta, rng, *dc);
-        if (p_lobe > 0.0) {
-            const int directions = splits ? std::max(1, split_directions) : 1;
-            return scatter_through_lobe(scene, lobe, 1.0 / p_lobe, directions, path, rng, *dc,
-                                        lighting, splits);
-        }
+    if (!scene.footprint || !settings.diffraction)
+        return scatter_at_surface(it, mode, path, rng, lighting);
+    diffraction::Lobe lobe;
+    const LobeChoice c =
+        choose_lobe(*scene.footprint, *settings.diffraction, *it.material, it.sp.p, it.ng, path.o,
+                    path.d, path.diffractions, path.surface_only, lobe, rng, *dc);
+    const int directions = splits ? std::max(1, split_directions) : 1;
+    // Both parts' light (a path from a sensor, not beside a camera's light
+    // paths, which count some of the lobe's paths): the lobe's next-event
+    // estimation with all of the vertex's throughput and the shader's with
+    // 1 - D of it, whichever continues the path; only the continuation is
+    // chosen (docs/ALGORITHM.md section 6, "Both parts' light").
+    if (c.exists && c.probability > 0.0 && lighting && mode == Transport::Radiance &&
+        settings.light_paths == LightPaths::Off) {
+        const double t0 = thread_cpu_seconds();
+        const LobeExit exit = draw_exit(lobe, rng);
+        lighting->at_lobe_exit(lobe, exit, 1.0, path);
+        PathState surface = path;
+        surface.beta *= static_cast<float>(1.0 - c.diffracted_ratio);
+        lighting->at_surface(it, it.frame.to_local(-path.d), surface);
+        dc->eval_seconds += thread_cpu_seconds() - t0;
+        if (c.taken)
+            return scatter_through_lobe(scene, lobe, exit, 1.0 / c.probability, directions, path,
+                                        rng, *dc, lighting, true, splits);
+        path.beta *= c.surface_factor();
+        return scatter_at_surface(it, mode, path, rng, nullptr);
     }
+    if (c.taken)
+        return scatter_through_lobe(scene, lobe, draw_exit(lobe, rng), 1.0 / c.probability,
+                                    directions, path, rng, *dc, lighting, false, splits);
+    if (c.exists)
+        path.beta *= c.surface_factor();
     return scatter_at_surface(it, mode, path, rng, lighting);
 }
 

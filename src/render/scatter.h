@@ -6,9 +6,12 @@
 //
 // The path's throughput `beta` is dimensionless in radiance transport and
 // in watts in importance transport (a light ray's power). Next-event
-// estimation is the caller's (only the path tracer has it): scatter() calls
-// it at the vertex after the exit point and before the continuation is
-// drawn, so both transports consume random numbers in the same order.
+// estimation is the caller's (VertexLighting): scatter() calls it at the
+// vertex after the exit point and before the continuation is drawn. In
+// radiance transport without a camera's light paths it calls both the
+// lobe's and the shader's at a vertex with a lobe, whichever continues
+// (docs/ALGORITHM.md section 6, "Both parts' light"); otherwise the
+// branch's own.
 //
 // Transport modes differ only where a shader is not symmetric: a refraction
 // changes radiance by 1 / eta^2 (a shader's sample weight includes it,

@@ -488,6 +488,69 @@ TEST_CASE(
     }
 }
 
+TEST_CASE("diffraction: a lit face near its edge, both parts' light against lobe and BSDF sampling",
+          "[stat][render][diffraction]") {
+    // The long wall's lit front face near its top edge, seen by an
+    // orthographic camera in front of it (rows 0-3 the sky above the edge,
+    // rows 4-15 the face from 0 to 3 m below the edge, all within R_f of
+    // it): every hit builds a lobe, and the path tracer estimates the light
+    // of both parts (the lobe's and the shader's) at every such vertex,
+    // whichever continues (docs/ALGORITHM.md section 6, "Both parts'
+    // light"). Its mean must be what BSDF and lobe sampling alone find (no
+    // light sampling at all), per band of rows, paired per pixel. (The
+    // shader's light taken with (1 - D) / (1 - P), as a branch of its own
+    // would, is 8-126 standard errors high.)
+    test::SceneBuilder b;
+    const int wall = b.material(make_lambert(Spectrum(0.8f)));
+    b.set_diffraction(wall);
+    b.box_solid(vec3(-30, 0, -0.5f), vec3(30, 10, 0.5f), wall);
+    const int emitter = b.material(make_lambert(Spectrum(0.0f)), Spectrum(1.0f));
+    // A wide emitter (normal +z), behind the camera: BSDF sampling finds it.
+    b.quad(vec3(-60, -10, -20), vec3(120, 0, 0), vec3(0, 40, 0), emitter);
+    b.orthographic_camera(vec3(0, 9, -10), vec3(0, 0, 1), vec3(0, 1, 0), 4.0f);
+    b.data().defaults.diffraction.wavelength_m = kRadioWavelength;
+    const auto scene = b.build();
+    const auto render_with = [&](Strategy strategy, std::uint64_t seed) {
+        RenderSettings s;
+        s.width = 16;
+        s.height = 16;
+        s.spp = 1024;
+        s.max_depth = 1;
+        s.strategy = strategy;
+        s.seed = seed;
+        return render(*scene, s);
+    };
+    const Image mis = render_with(Strategy::Mis, 1), mis2 = render_with(Strategy::Mis, 2);
+    const Image sampled = render_with(Strategy::BsdfOnly, 3),
+                sampled2 = render_with(Strategy::BsdfOnly, 4);
+    const int bands = 3, rows = 4;  // rows 4-15
+    const double threshold = sidak_threshold(0.01, bands);
+    for (int band = 0; band < bands; ++band) {
+        const int y0 = 4 + band * rows;
+        const RunningStats level = test::region_stats(mis, 0, y0, 16, y0 + rows, 0);
+        // Paired per pixel (the face darkens towards the edge), and each
+        // strategy's own noise from two seeds.
+        RunningStats diff, noise, other_noise;
+        for (int y = y0; y < y0 + rows; ++y)
+            for (int x = 0; x < 16; ++x) {
+                const auto at = [&](const Image& i) { return static_cast<double>(i.at(x, y, 0)); };
+                diff.add(at(mis) - at(sampled));
+                noise.add(sqr(at(mis) - at(mis2)) / 2);
+                other_noise.add(sqr(at(sampled) - at(sampled2)) / 2);
+            }
+        const TTestResult t = t_test(diff, 0.0);
+        const double rms = std::sqrt(noise.mean()), other_rms = std::sqrt(other_noise.mean());
+        INFO("rows " << y0 << "-" << y0 + rows - 1 << ": both parts' light " << level.mean()
+                     << " (pixel noise " << rms << "); lobe and BSDF sampling differ by "
+                     << diff.mean() << " +- " << diff.std_error() << " (p = " << t.p_value
+                     << "; pixel noise " << other_rms << ")");
+        CHECK(level.mean() > 0.0);
+        CHECK(t.p_value > threshold);
+        // Power: a 10 % bias is four standard errors of the difference.
+        CHECK(diff.std_error() < 0.025 * level.mean());
+    }
+}
+
 TEST_CASE("radio: MIS and lobe sampling agree per region behind a long wall",
           "[stat][render][diffraction]") {
     // A 60 m wall 10 m high, a 60 m x 4 m emitter 20 m in front of it that
