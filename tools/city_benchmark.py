@@ -18,7 +18,8 @@ per binary:
   * lit pixels (non-zero without diffraction in every seed): the RMS of the
     pixels' relative differences |a - b| / ((a + b) / 2) between the first
     two seeds, without and with diffraction, and their ratio (issue 12: at
-    most 1.5), and the share of those pixels that diffraction leaves at 0.
+    most 1.5; a pixel 0 in either seed counts 2), and the share of those
+    pixels that diffraction leaves at 0 in either seed.
 
 Needs numpy and the OpenEXR Python package (`pip install numpy OpenEXR`, in a
 venv of its own); neither building nor testing fsdiff needs them.
@@ -49,8 +50,10 @@ def render(fsdiff, scene, out, seed, args):
 
 
 def pixel_rms(a, b, mask):
+    """RMS of |a - b| / ((a + b) / 2) over `mask`; a pixel 0 in both counts 2
+    (it should be lit), as one 0 in one of them does."""
     m = (a + b) / 2
-    rel = np.where(m > 0, np.abs(a - b) / np.where(m > 0, m, 1.0), 0.0)
+    rel = np.where(m > 0, np.abs(a - b) / np.where(m > 0, m, 1.0), 2.0)
     return float(np.sqrt(np.mean(rel[mask] ** 2)))
 
 

@@ -294,11 +294,12 @@ def build(seed: int, blocks: int):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--blocks", type=int, default=5, help="blocks per side (at least 3)")
+    ap.add_argument("--blocks", type=int, default=5,
+                    help="blocks per side (at least 5: the special blocks must not meet)")
     ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent.parent / "scenes")
     a = ap.parse_args(argv)
-    if a.blocks < 3:
-        ap.error("--blocks must be at least 3")
+    if a.blocks < 5:
+        ap.error("--blocks must be at least 5")
     b, counts = build(a.seed, a.blocks)
     doc, binary = b.build("city.bin")
     doc["asset"]["generator"] = "make_city.py (fsdiff) --seed %d --blocks %d" % (a.seed, a.blocks)

@@ -175,6 +175,8 @@ class PathLighting final : public VertexLighting {
         return true;
     }
 
+    bool active() const override { return enabled(); }
+
     /// Off at a vertex whose light paths are another strategy's.
     void set_enabled(bool on) { on_ = on; }
     /// Whether a lobe at the coming vertex takes the path's lit points.

@@ -173,20 +173,28 @@ bool scatter(const detail::SceneData& scene, const IntegratorSettings& settings,
         choose_lobe(*scene.footprint, *settings.diffraction, *it.material, it.sp.p, it.ng, path.o,
                     path.d, path.diffractions, path.surface_only, lobe, rng, *dc);
     const int directions = splits ? std::max(1, split_directions) : 1;
-    // Both parts' light (a path from a sensor, not beside a camera's light
-    // paths, which count some of the lobe's paths): the lobe's next-event
-    // estimation with all of the vertex's throughput and the shader's with
-    // 1 - D of it, whichever continues the path; only the continuation is
-    // chosen (docs/ALGORITHM.md section 6, "Both parts' light").
-    if (c.exists && c.probability > 0.0 && lighting && mode == Transport::Radiance &&
-        settings.light_paths == LightPaths::Off) {
+    const auto timed_exit = [&] {
         const double t0 = thread_cpu_seconds();
         const LobeExit exit = draw_exit(lobe, rng);
+        dc->eval_seconds += thread_cpu_seconds() - t0;
+        return exit;
+    };
+    // Both parts' light (a path from a sensor, not beside a camera's light
+    // paths, which count some of the lobe's paths; a vertex where the shader
+    // may continue): the lobe's next-event estimation with all of the
+    // vertex's throughput and the shader's with 1 - D of it, whichever
+    // continues the path; only the continuation is chosen (docs/ALGORITHM.md
+    // section 6, "Both parts' light").
+    if (c.exists && c.probability > 0.0 && c.probability < 1.0 && c.diffracted_ratio < 1.0 &&
+        lighting && lighting->active() && mode == Transport::Radiance &&
+        settings.light_paths == LightPaths::Off) {
+        const LobeExit exit = timed_exit();
+        const double t0 = thread_cpu_seconds();
         lighting->at_lobe_exit(lobe, exit, 1.0, path);
+        dc->eval_seconds += thread_cpu_seconds() - t0;
         PathState surface = path;
         surface.beta *= static_cast<float>(1.0 - c.diffracted_ratio);
         lighting->at_surface(it, it.frame.to_local(-path.d), surface);
-        dc->eval_seconds += thread_cpu_seconds() - t0;
         if (c.taken)
             return scatter_through_lobe(scene, lobe, exit, 1.0 / c.probability, directions, path,
                                         rng, *dc, lighting, true, splits);
@@ -194,8 +202,8 @@ bool scatter(const detail::SceneData& scene, const IntegratorSettings& settings,
         return scatter_at_surface(it, mode, path, rng, nullptr);
     }
     if (c.taken)
-        return scatter_through_lobe(scene, lobe, draw_exit(lobe, rng), 1.0 / c.probability,
-                                    directions, path, rng, *dc, lighting, false, splits);
+        return scatter_through_lobe(scene, lobe, timed_exit(), 1.0 / c.probability, directions,
+                                    path, rng, *dc, lighting, false, splits);
     if (c.exists)
         path.beta *= c.surface_factor();
     return scatter_at_surface(it, mode, path, rng, lighting);

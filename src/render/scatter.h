@@ -86,7 +86,12 @@ struct LobeExit {
 /// its estimate itself (times path.beta) and may use random numbers.
 class VertexLighting {
   public:
-    /// At a lobe's exit point: `scale` = 1 / P(lobe chosen).
+    /// Whether it estimates anything at all (false: no lights, or a
+    /// strategy without light sampling).
+    virtual bool active() const { return true; }
+    /// At a lobe's exit point: `scale` the factor on the lobe's value, 1 / P
+    /// (P the lobe's probability) where the lobe's branch makes the vertex's
+    /// estimate alone, 1 where both parts' are made (scatter()).
     virtual void at_lobe_exit(const diffraction::Lobe& lobe, const LobeExit& exit, double scale,
                               const PathState& path) = 0;
     /// At a surface: wo_local is -path.d in the shading frame of `it`.

@@ -488,29 +488,63 @@ TEST_CASE(
     }
 }
 
-TEST_CASE("diffraction: a lit face near its edge, both parts' light against lobe and BSDF sampling",
-          "[stat][render][diffraction]") {
-    // The long wall's lit front face near its top edge, seen by an
-    // orthographic camera in front of it (rows 0-3 the sky above the edge,
-    // rows 4-15 the face from 0 to 3 m below the edge, all within R_f of
-    // it): every hit builds a lobe, and the path tracer estimates the light
-    // of both parts (the lobe's and the shader's) at every such vertex,
-    // whichever continues (docs/ALGORITHM.md section 6, "Both parts'
-    // light"). Its mean must be what BSDF and lobe sampling alone find (no
-    // light sampling at all), per band of rows, paired per pixel. (The
-    // shader's light taken with (1 - D) / (1 - P), as a branch of its own
-    // would, is 8-126 standard errors high.)
+namespace {
+
+// The long wall's lit front face near its top edge, seen by an orthographic
+// camera in front of it (rows 0-3 above the edge, rows 4-15 the face from
+// 0 to 3 m below it, all within R_f of it), every hit building a lobe: a
+// wide emitter behind the camera lights the face (normal +z), a 4 m one
+// behind the wall faces it (normal -z) and the face's lobes reach it over
+// the edge.
+std::shared_ptr<Scene> lit_face_view() {
     test::SceneBuilder b;
     const int wall = b.material(make_lambert(Spectrum(0.8f)));
     b.set_diffraction(wall);
     b.box_solid(vec3(-30, 0, -0.5f), vec3(30, 10, 0.5f), wall);
     const int emitter = b.material(make_lambert(Spectrum(0.0f)), Spectrum(1.0f));
-    // A wide emitter (normal +z), behind the camera: BSDF sampling finds it.
     b.quad(vec3(-60, -10, -20), vec3(120, 0, 0), vec3(0, 40, 0), emitter);
+    b.quad(vec3(-2, 10, 20), vec3(0, 4, 0), vec3(4, 0, 0), emitter);
     b.orthographic_camera(vec3(0, 9, -10), vec3(0, 0, 1), vec3(0, 1, 0), 4.0f);
     b.data().defaults.diffraction.wavelength_m = kRadioWavelength;
-    const auto scene = b.build();
-    const auto render_with = [&](Strategy strategy, std::uint64_t seed) {
+    return b.build();
+}
+
+// `a` against `b` per band of 4 rows of the face (rows 4-15), paired per
+// pixel (the face darkens towards the edge): a t-test per band, and the
+// power to see a 10 % bias at four standard errors.
+void check_bands_agree(const Image& a, const Image& b, const char* what) {
+    const int bands = 3, rows = 4;
+    const double threshold = sidak_threshold(0.01, bands);
+    for (int band = 0; band < bands; ++band) {
+        const int y0 = 4 + band * rows;
+        const RunningStats level = test::region_stats(a, 0, y0, 16, y0 + rows, 0);
+        RunningStats diff;
+        for (int y = y0; y < y0 + rows; ++y)
+            for (int x = 0; x < 16; ++x)
+                diff.add(static_cast<double>(a.at(x, y, 0)) - static_cast<double>(b.at(x, y, 0)));
+        const TTestResult t = t_test(diff, 0.0);
+        INFO("rows " << y0 << "-" << y0 + rows - 1 << ": both parts' light " << level.mean() << ", "
+                     << what << " differs by " << diff.mean() << " +- " << diff.std_error()
+                     << " (p = " << t.p_value << ")");
+        CHECK(level.mean() > 0.0);
+        CHECK(t.p_value > threshold);
+        CHECK(diff.std_error() < 0.025 * level.mean());
+    }
+}
+
+}  // namespace
+
+TEST_CASE("diffraction: a lit face near its edge, both parts' light against lobe and BSDF sampling",
+          "[stat][render][diffraction]") {
+    // The path tracer estimates the light of both parts (the lobe's and the
+    // shader's) at every vertex with a lobe, whichever continues
+    // (docs/ALGORITHM.md section 6, "Both parts' light"). Its mean must be
+    // what BSDF and lobe sampling alone find (no light sampling at all).
+    // The shader's light taken with (1 - D) / (1 - P), as a branch of its
+    // own would, fails by 8-130 standard errors. The lobe's light taken
+    // with 1 / P is not seen here: towards these area lights the lobe's
+    // continuations carry nearly all of its light (MIS).
+    const auto render_with = [](const Scene& scene, Strategy strategy, std::uint64_t seed) {
         RenderSettings s;
         s.width = 16;
         s.height = 16;
@@ -518,37 +552,11 @@ TEST_CASE("diffraction: a lit face near its edge, both parts' light against lobe
         s.max_depth = 1;
         s.strategy = strategy;
         s.seed = seed;
-        return render(*scene, s);
+        return render(scene, s);
     };
-    const Image mis = render_with(Strategy::Mis, 1), mis2 = render_with(Strategy::Mis, 2);
-    const Image sampled = render_with(Strategy::BsdfOnly, 3),
-                sampled2 = render_with(Strategy::BsdfOnly, 4);
-    const int bands = 3, rows = 4;  // rows 4-15
-    const double threshold = sidak_threshold(0.01, bands);
-    for (int band = 0; band < bands; ++band) {
-        const int y0 = 4 + band * rows;
-        const RunningStats level = test::region_stats(mis, 0, y0, 16, y0 + rows, 0);
-        // Paired per pixel (the face darkens towards the edge), and each
-        // strategy's own noise from two seeds.
-        RunningStats diff, noise, other_noise;
-        for (int y = y0; y < y0 + rows; ++y)
-            for (int x = 0; x < 16; ++x) {
-                const auto at = [&](const Image& i) { return static_cast<double>(i.at(x, y, 0)); };
-                diff.add(at(mis) - at(sampled));
-                noise.add(sqr(at(mis) - at(mis2)) / 2);
-                other_noise.add(sqr(at(sampled) - at(sampled2)) / 2);
-            }
-        const TTestResult t = t_test(diff, 0.0);
-        const double rms = std::sqrt(noise.mean()), other_rms = std::sqrt(other_noise.mean());
-        INFO("rows " << y0 << "-" << y0 + rows - 1 << ": both parts' light " << level.mean()
-                     << " (pixel noise " << rms << "); lobe and BSDF sampling differ by "
-                     << diff.mean() << " +- " << diff.std_error() << " (p = " << t.p_value
-                     << "; pixel noise " << other_rms << ")");
-        CHECK(level.mean() > 0.0);
-        CHECK(t.p_value > threshold);
-        // Power: a 10 % bias is four standard errors of the difference.
-        CHECK(diff.std_error() < 0.025 * level.mean());
-    }
+    const auto areas = lit_face_view();
+    check_bands_agree(render_with(*areas, Strategy::Mis, 1),
+                      render_with(*areas, Strategy::BsdfOnly, 2), "lobe and BSDF sampling");
 }
 
 TEST_CASE("radio: MIS and lobe sampling agree per region behind a long wall",
