@@ -59,7 +59,6 @@ fsdiff_add_layer(shaders shaders
 fsdiff_add_layer(geometry src/geometry
     SOURCES src/geometry/embree_scene.cpp
             src/geometry/edge_adjacency.cpp
-            src/geometry/orientation.cpp
             src/geometry/triangle_distance.cpp
             src/geometry/footprint_query.cpp
             src/geometry/diffracting_edges.cpp
@@ -189,7 +188,6 @@ if(FSDIFF_BUILD_TESTS)
       tests/support/gauss_legendre.cpp
       tests/unit/pixel_positions_test.cpp
       tests/unit/thread_cpu_clock_test.cpp
-      tests/unit/orientation_test.cpp
       tests/unit/pixel_connections_test.cpp
       tests/unit/rng_test.cpp
       tests/unit/warp_test.cpp

@@ -89,10 +89,6 @@ struct SceneSummary {
     std::size_t diffracting_materials = 0;       ///< materials with extras.fsdiff.diffraction
     std::size_t diffracting_meshes = 0;
     std::size_t diffracting_triangles = 0;
-    /// Closed parts of diffracting meshes that were wound inward (or not
-    /// consistently) in the file and were turned outward at load
-    /// (geometry/orientation.h), and the meshes they belong to.
-    std::size_t turned_outward_parts = 0, turned_outward_meshes = 0;
     double build_seconds = 0;           ///< time to build the BVH and the light set
     std::vector<std::string> warnings;  ///< one line each, already printed by nobody
 };

@@ -2,10 +2,6 @@
 
 #include <chrono>
 #include <limits>
-#include <string>
-#include <vector>
-
-#include "geometry/orientation.h"
 
 namespace fsdiff {
 
@@ -39,43 +35,8 @@ DiffractionParameters DiffractionParameters::overridden_by(const DiffractionPara
 
 namespace detail {
 
-namespace {
-
-// Closed diffracting solids turned outward (geometry/orientation.h), with
-// one warning naming the meshes. Emitting meshes keep their winding (it is
-// their emitting side).
-void orient_diffracting_solids(SceneData& scene) {
-    std::vector<std::string> names;
-    for (Mesh& mesh : scene.meshes) {
-        const Material& mat = scene.materials.at(static_cast<std::size_t>(mesh.material));
-        if (!mat.diffraction || !is_black(mat.emission))
-            continue;
-        const OrientationFix fix = orient_closed_parts(mesh);
-        if (fix.turned_parts == 0)
-            continue;
-        scene.summary.turned_outward_parts += fix.turned_parts;
-        ++scene.summary.turned_outward_meshes;
-        names.push_back("'" + mesh.name + "'");
-    }
-    if (names.empty())
-        return;
-    std::string list;
-    for (std::size_t i = 0; i < names.size() && i < 3; ++i)
-        list += (i > 0 ? ", " : "") + names[i];
-    if (names.size() > 3)
-        list += " and " + std::to_string(names.size() - 3) + " more";
-    scene.summary.warnings.push_back(
-        std::to_string(scene.summary.turned_outward_parts) +
-        " closed diffracting solid(s) wound inward or inconsistently, turned outward (a lobe "
-        "is built on front faces only): " +
-        list);
-}
-
-}  // namespace
-
 void finalize(SceneData& scene) {
     const auto t0 = std::chrono::steady_clock::now();
-    orient_diffracting_solids(scene);
     scene.area_light_of.assign(scene.meshes.size(), {});
     scene.bounds_min = vec3(std::numeric_limits<float>::infinity());
     scene.bounds_max = vec3(-std::numeric_limits<float>::infinity());

@@ -136,12 +136,5 @@ TEST_CASE("inspect api: the procedural city has what a city benchmark needs", "[
     CHECK(d.wavelength_m == 0.1);
     CHECK(r.summary.diffracting_meshes + 1 == r.summary.meshes);
     CHECK(r.summary.diffracting_triangles + 2 == r.summary.triangles);
-    // Its three inward-wound shop meshes (two boxes each) are turned outward
-    // at load, and the report says so.
-    CHECK(r.summary.turned_outward_meshes == 3);
-    CHECK(r.summary.turned_outward_parts == 6);
-    REQUIRE(r.warnings.size() == 1);
-    CHECK(r.warnings[0].find("6 closed diffracting solid(s) wound inward or inconsistently, "
-                             "turned outward") != std::string::npos);
-    CHECK(r.warnings[0].find("'block_0_3_shops_1/0'") != std::string::npos);
+    CHECK(r.warnings.empty());
 }
