@@ -12,10 +12,6 @@ namespace fsdiff {
 
 namespace {
 
-double cpu_seconds_since(double t0) {
-    return thread_cpu_seconds() - t0;
-}
-
 void require(bool ok, const char* name, const std::string& expected, double value) {
     if (ok)
         return;
@@ -80,7 +76,7 @@ bool build_lobe(const FootprintQuery& query, const DiffractionConfig& config, co
     double t0 = thread_cpu_seconds();
     ++counters.queries;
     const bool found = query.gather(p, d, radius, kFootprintDepthRadii * radius, gather);
-    counters.query_seconds += cpu_seconds_since(t0);
+    counters.query_seconds += thread_cpu_seconds() - t0;
     if (!found) {
         ++counters.skips;
         return false;
@@ -93,7 +89,7 @@ bool build_lobe(const FootprintQuery& query, const DiffractionConfig& config, co
     beam.sigma_m = config.sigma_m;
     diffraction::Lobe built(diffraction::build_aperture(gather.triangles, beam, config.aperture),
                             config.lobe);
-    counters.build_seconds += cpu_seconds_since(t0);
+    counters.build_seconds += thread_cpu_seconds() - t0;
     // A lobe of creases alone (the footprint holds no outline of the
     // projected obstacle) has nowhere outside the obstacle to start from.
     if (built.empty() || !built.has_exit() || !(built.diffracted_ratio() > 0.0))

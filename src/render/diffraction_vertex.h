@@ -19,10 +19,11 @@
 // Choice. The lobe is taken with probability
 //   P = D / (D + (1 - D) rho_hint)
 // (rho_hint the material's largest reflectance), the shader with 1 - P,
-// and each branch's continuation divides by its probability. The choice is made before
-// the next-event estimation, which in a path from a sensor estimates both
-// parts' light whichever branch continues (render/scatter.cpp; light rays
-// and a camera's light paths: the branch's own).
+// and each branch's continuation divides by its probability. The choice
+// is made before the next-event estimation, which in a path from a sensor
+// estimates both parts' light whichever branch continues
+// (render/scatter.cpp; light rays and a camera's light paths: the
+// branch's own).
 //
 // Units: lengths m, wavelengths m, times s.
 #pragma once

@@ -31,9 +31,9 @@ struct LightingPoint {
     float factor = 1.0f;
 };
 
-/// `place(light, pmf)`: the LightingPoint for the chosen light, chosen
-/// with probability pmf (it may use random numbers: a lobe's exit point
-/// aimed at a point light, render/integrator.cpp); `origin(ref, wi)`: the shadow ray's start for
+/// `place(light)`: the LightingPoint for the chosen light (it may use
+/// random numbers: a lobe's exit point aimed at a point light,
+/// render/integrator.cpp); `origin(ref, wi)`: the shadow ray's start for
 /// direction wi from that point; `respond(ref, wi)`: the vertex's response
 /// there. The response is asked before the shadow ray is traced, which is
 /// skipped when it is zero. Consumes three random numbers (light, point on
@@ -44,7 +44,7 @@ Spectrum sample_direct_light_placed(const detail::SceneData& scene, Strategy str
                                     RayCounters& counters) {
     const std::size_t index = scene.light_sampler.sample(rng.uniform());
     const float pmf = scene.light_sampler.pmf(index);
-    const LightingPoint at = place(*scene.lights[index], pmf);
+    const LightingPoint at = place(*scene.lights[index]);
     const vec2 u(rng.uniform(), rng.uniform());
     if (!(at.factor > 0.0f))
         return Spectrum(0.0f);
@@ -80,7 +80,7 @@ Spectrum sample_direct_light(const detail::SceneData& scene, Strategy strategy, 
                              Origin&& origin, Respond&& respond, Rng& rng, RayCounters& counters) {
     return sample_direct_light_placed(
         scene, strategy,
-        [&](const Light&, float) {
+        [&](const Light&) {
             return LightingPoint{ref, 1.0f};
         },
         [&](const vec3&, const vec3& wi) { return origin(wi); },

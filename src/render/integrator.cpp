@@ -99,7 +99,7 @@ class PathLighting final : public VertexLighting {
         // A delta light's sample takes no MIS weight: the lobe's density
         // (the costly part of the response) is then not asked for.
         bool delta = false;
-        const auto place = [&](const Light& light, float) {
+        const auto place = [&](const Light& light) {
             const LightAnchor anchor = light.anchor();
             delta = light.is_delta();
             if (!delta || anchor.at_infinity)
@@ -131,7 +131,7 @@ class PathLighting final : public VertexLighting {
         // After a lobe that also connected to lit points, a light at a point
         // seen from a surface those connections reach is shared with them.
         const bool shared = path.lit_point_directions > 0 && !it.material->diffraction;
-        const auto place = [&](const Light& light, float) {
+        const auto place = [&](const Light& light) {
             if (!shared)
                 return LightingPoint{it.sp.p, 1.0f};
             const LitPointDensities p = lit_point_densities(light, it.sp.p, it.ng, path.prev_p,

@@ -77,9 +77,11 @@ bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lob
     const int attempts = exit.attempts;
     if (lighting && !lighted)
         lighting->at_lobe_exit(lobe, exit, scale, path);
+    // A sensor path's first lobe, unsplit, may draw from its relays (below).
     // Connections to lit surfaces share the continuations' paths only where
-    // these are the lobe's own samples (not the relays' mixture below).
-    const bool lit_points = lighting && !(path.relays && directions == 1) &&
+    // these are the lobe's own samples (not the relays' mixture).
+    const bool may_relay = path.relays && directions == 1;
+    const bool lit_points = lighting && !may_relay &&
                             lighting->at_lobe_lit_points(lobe, attempts, scale, directions, path);
     // A sensor path's first lobe near a pair entry's first edge: the
     // continuation's mixture with the relays to the pairs' second edges,
@@ -90,7 +92,7 @@ bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lob
     // exit point was not found).
     const EdgeConnection* relays = nullptr;
     thread_local EdgeConnection relay;
-    if (path.relays && directions == 1) {
+    if (may_relay) {
         const diffraction::Aperture& ap = lobe.aperture();
         path.relays->relays(vec3(ap.p), ap.footprint_radius + ap.sigma, vec3(ap.d), relay);
         if (!relay.empty())
