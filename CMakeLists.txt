@@ -187,7 +187,6 @@ if(FSDIFF_BUILD_TESTS)
       tests/support/fraunhofer_reference.cpp
       tests/support/gauss_legendre.cpp
       tests/unit/pixel_positions_test.cpp
-      tests/unit/thread_cpu_clock_test.cpp
       tests/unit/pixel_connections_test.cpp
       tests/unit/rng_test.cpp
       tests/unit/warp_test.cpp

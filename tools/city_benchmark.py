@@ -8,8 +8,8 @@ Renders the scene's camera (its defaults: 250 x 167, max depth 6) with each
 binary, without and with diffraction, once per seed, one render after the
 other in one run (so that their CPU times compare), each with --stats. Prints
 per binary:
-  * CPU seconds (user + system of the render process) without and with
-    diffraction, and their ratio (issue 12: at most 10);
+  * CPU seconds (user + system of the render process) and wall seconds
+    without and with diffraction, and the CPU ratio (issue 12: at most 10);
   * with diffraction: lobes built, mean edge pieces per lobe, the thread CPU
     microseconds per footprint query and per construction, the share of the
     lobe phases (query, construction, eval and sampling) in the render's CPU
@@ -31,6 +31,7 @@ import resource
 import subprocess
 import sys
 import tempfile
+import time
 
 import numpy as np
 import OpenEXR
@@ -38,14 +39,17 @@ import OpenEXR
 
 def render(fsdiff, scene, out, seed, args):
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    wall0 = time.monotonic()
     stats = out + ".json"
     subprocess.run([fsdiff, "render", scene, "--seed", str(seed), "-o", out, "--stats", stats,
                     "-q", *args], check=True)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    st_wall = time.monotonic() - wall0
     with OpenEXR.File(out) as f:
         img = np.array(f.channels()["RGB"].pixels, dtype=np.float64).mean(axis=-1)
     with open(stats) as f:
         st = json.load(f)
+    st["wall_seconds"] = st_wall
     return img, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime), st
 
 
@@ -81,8 +85,10 @@ def main():
             off_cpu = sum(r[1] for r in runs["off"]) / len(seeds)
             on_cpu = sum(r[1] for r in runs["on"]) / len(seeds)
             print("[%d] %s: %s, %d spp, seeds %s" % (k, binary, a.scene, a.spp, a.seeds))
-            print("  CPU s per render: without diffraction %.1f, with %.1f: %.1f x" %
-                  (off_cpu, on_cpu, on_cpu / off_cpu))
+            off_wall = sum(r[2]["wall_seconds"] for r in runs["off"]) / len(seeds)
+            on_wall = sum(r[2]["wall_seconds"] for r in runs["on"]) / len(seeds)
+            print("  per render: without diffraction %.1f CPU s (%.1f s wall), with %.1f CPU s "
+                  "(%.1f s wall): %.1f x CPU" % (off_cpu, off_wall, on_cpu, on_wall, on_cpu / off_cpu))
             lobes = [r[2]["lobes"] for r in runs["on"]]
             times = [r[2]["lobe_seconds"] for r in runs["on"]]
             built = sum(l["built"] for l in lobes)

@@ -113,8 +113,8 @@ struct DiffractionStats {
     std::uint64_t no_exit_point = 0;      ///< lobe chosen, no exit point found: the path ends
     /// continuations drawn from second-order relays (edge connections)
     std::uint64_t relayed = 0;
-    /// CPU seconds of the threads (their thread CPU clocks, summed over
-    /// threads: they add up on a loaded machine, wall times would not) in
+    /// Seconds (wall clock, summed over threads: on a loaded machine they
+    /// include the time a thread waited for a core; core/phase_clock.h) in
     /// footprint queries, lobe constructions, and a lobe's exit point,
     /// next-event estimation and continuations.
     double query_seconds = 0, build_seconds = 0, eval_seconds = 0;

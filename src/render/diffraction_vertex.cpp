@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-#include "core/thread_cpu_clock.h"
+#include "core/phase_clock.h"
 #include "fsdiff/error.h"
 
 namespace fsdiff {
@@ -73,15 +73,15 @@ bool build_lobe(const FootprintQuery& query, const DiffractionConfig& config, co
     // One gather buffer per thread: its vectors keep their capacity.
     thread_local FootprintGather gather;
     const double radius = config.footprint_radius();
-    double t0 = thread_cpu_seconds();
+    double t0 = phase_seconds();
     ++counters.queries;
     const bool found = query.gather(p, d, radius, kFootprintDepthRadii * radius, gather);
-    counters.query_seconds += thread_cpu_seconds() - t0;
+    counters.query_seconds += phase_seconds() - t0;
     if (!found) {
         ++counters.skips;
         return false;
     }
-    t0 = thread_cpu_seconds();
+    t0 = phase_seconds();
     diffraction::Beam beam;
     beam.p = p;
     beam.d = d;
@@ -89,7 +89,7 @@ bool build_lobe(const FootprintQuery& query, const DiffractionConfig& config, co
     beam.sigma_m = config.sigma_m;
     diffraction::Lobe built(diffraction::build_aperture(gather.triangles, beam, config.aperture),
                             config.lobe);
-    counters.build_seconds += thread_cpu_seconds() - t0;
+    counters.build_seconds += phase_seconds() - t0;
     // A lobe of creases alone (the footprint holds no outline of the
     // projected obstacle) has nowhere outside the obstacle to start from.
     if (built.empty() || !built.has_exit() || !(built.diffracted_ratio() > 0.0))

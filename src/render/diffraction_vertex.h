@@ -59,7 +59,7 @@ struct DiffractionCounters {
     std::uint64_t queries = 0, skips = 0, lobes = 0, edges = 0, diffracted = 0, no_exit = 0,
                   relayed = 0;
     double quality_sum = 0;
-    double query_seconds = 0, build_seconds = 0, eval_seconds = 0;  ///< thread CPU seconds
+    double query_seconds = 0, build_seconds = 0, eval_seconds = 0;  ///< wall, core/phase_clock.h
     void add_to(DiffractionStats& s) const;
 };
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "core/thread_cpu_clock.h"
+#include "core/phase_clock.h"
 
 #include "render/diffraction_vertex.h"
 #include "render/edge_connection.h"
@@ -73,7 +73,7 @@ bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lob
                           const LobeExit& exit, double scale, int directions, PathState& path,
                           Rng& rng, DiffractionCounters& dc, VertexLighting* lighting, bool lighted,
                           std::vector<PathState>* splits) {
-    const double t0 = thread_cpu_seconds();
+    const double t0 = phase_seconds();
     const int attempts = exit.attempts;
     if (lighting && !lighted)
         lighting->at_lobe_exit(lobe, exit, scale, path);
@@ -138,7 +138,7 @@ bool scatter_through_lobe(const detail::SceneData& scene, const diffraction::Lob
             splits->push_back(out);
         any = true;
     }
-    dc.eval_seconds += thread_cpu_seconds() - t0;
+    dc.eval_seconds += phase_seconds() - t0;
     return any;
 }
 
@@ -176,9 +176,9 @@ bool scatter(const detail::SceneData& scene, const IntegratorSettings& settings,
                     path.d, path.diffractions, path.surface_only, lobe, rng, *dc);
     const int directions = splits ? std::max(1, split_directions) : 1;
     const auto timed_exit = [&] {
-        const double t0 = thread_cpu_seconds();
+        const double t0 = phase_seconds();
         const LobeExit exit = draw_exit(lobe, rng);
-        dc->eval_seconds += thread_cpu_seconds() - t0;
+        dc->eval_seconds += phase_seconds() - t0;
         return exit;
     };
     // Both parts' light (a path from a sensor, not beside a camera's light
@@ -191,9 +191,9 @@ bool scatter(const detail::SceneData& scene, const IntegratorSettings& settings,
         lighting && lighting->active() && mode == Transport::Radiance &&
         settings.light_paths == LightPaths::Off) {
         const LobeExit exit = timed_exit();
-        const double t0 = thread_cpu_seconds();
+        const double t0 = phase_seconds();
         lighting->at_lobe_exit(lobe, exit, 1.0, path);
-        dc->eval_seconds += thread_cpu_seconds() - t0;
+        dc->eval_seconds += phase_seconds() - t0;
         PathState surface = path;
         surface.beta *= static_cast<float>(1.0 - c.diffracted_ratio);
         lighting->at_surface(it, it.frame.to_local(-path.d), surface);
